@@ -24,6 +24,11 @@ target_include_directories(rheodem INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(rheodem INTERFACE cxx_std_20)
 target_link_libraries(rheodem INTERFACE Eigen3::Eigen)
+# GCC and Clang note that a 32-byte vector "changes the ABI" without AVX. The AVX2 copy of the
+# batched force loop (contact/force_loop.hpp) passes such vectors only between always-inlined
+# helpers, never across a call, so the note does not apply (reported where a template is
+# instantiated, so a pragma in the header cannot silence it).
+target_compile_options(rheodem INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-psabi>)
 if(RHEODEM_USE_OPENMP)
   find_package(OpenMP)
   if(OpenMP_CXX_FOUND)

@@ -82,6 +82,16 @@ void BM_pair_forces(benchmark::State& st) {
   set_counters(st, s);
 }
 
+/// The same kernel with the native-width copy of the batched loop forced (2 lanes in a baseline
+/// x86-64 build) where the CPU would run the AVX2 copy: the gain of the run-time dispatch.
+template <class Law>
+void BM_pair_forces_native(benchmark::State& st) {
+  const auto chosen = contact::batched_kernel();
+  contact::batched_kernel() = contact::lanes_kernel::native;
+  BM_pair_forces<Law>(st);
+  contact::batched_kernel() = chosen;
+}
+
 /// Locality: the force kernel with the particles in cell order (what every rebuild produces) and
 /// in a random order (list rebuilt, history carried over by id). The gap bounds what any better
 /// space-filling order (Morton, Hilbert) could still gain over the row-major cell order.
@@ -139,6 +149,9 @@ BENCHMARK(BM_pair_forces<frictionless>)->Name("pair_forces/frictionless")->Apply
 BENCHMARK(BM_pair_forces<contact::scalar_path<frictional>>)->Name("pair_forces_scalar/linear")->Apply(sizes);
 BENCHMARK(BM_pair_forces<contact::scalar_path<hertz>>)->Name("pair_forces_scalar/hertz")->Apply(sizes);
 BENCHMARK(BM_pair_forces<contact::scalar_path<frictionless>>)->Name("pair_forces_scalar/frictionless")->Apply(sizes);
+BENCHMARK(BM_pair_forces_native<frictional>)->Name("pair_forces_native_lanes/linear")->Apply(sizes);
+BENCHMARK(BM_pair_forces_native<hertz>)->Name("pair_forces_native_lanes/hertz")->Apply(sizes);
+BENCHMARK(BM_pair_forces_native<frictionless>)->Name("pair_forces_native_lanes/frictionless")->Apply(sizes);
 BENCHMARK(BM_pair_forces_order)->Name("pair_forces_order/linear")->ArgNames({"k", "shuffled"})
     ->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_neighbour_build)->Name("neighbour_build")->Apply(sizes);

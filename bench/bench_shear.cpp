@@ -121,6 +121,7 @@ int run(const options& o) {
               double(bench::rss_bytes()) / s.parts.size(), s.nlist.builds - builds0, s.nlist.size(),
               double(bench::state_bytes(s)) / s.parts.size());
   std::printf(", \"allocations_in_loop\": %lld, \"allocating_steps_without_rebuild\": %lld", allocs, allocating_steps);
+  std::printf(", \"force_kernel\": \"%s\"", contact::batched_kernel_name());
   if (nsamples > 0) {
     sum *= 1.0 / nsamples;
     std::printf(", \"samples\": %lld, \"stress\": {\"xx\": %.8g, \"yy\": %.8g, \"zz\": %.8g, \"xy\": %.8g, \"p\": %.8g}",
@@ -146,10 +147,10 @@ int main(int argc, char** argv) {
                  "bench_shear [--box L] [--tile k] [--nu v] [--mu m] [--e e] [--kstar k] [--dt-fraction N] "
                  "[--skin s] [--steps n] [--warmup n] [--threads t] [--law linear|hertz|frictionless|hertz_frictionless] "
                  "[--integrator velocity_verlet|leapfrog|gear|symplectic_euler] [--no-age] [--sample-every n] "
-                 "[--discard n] [--stress-out file] [--lammps-data file] [--checksum] [--seed s]");
+                 "[--discard n] [--stress-out file] [--lammps-data file] [--checksum] [--seed s] [--kernel native|avx2]");
   for (const char* f : {"--box", "--tile", "--nu", "--mu", "--e", "--kstar", "--dt-fraction", "--skin", "--steps",
                         "--warmup", "--threads", "--law", "--integrator", "--sample-every", "--discard",
-                        "--stress-out", "--lammps-data", "--seed"})
+                        "--stress-out", "--lammps-data", "--seed", "--kernel"})
     cl.flag(f);
   cl.option("--no-age").option("--checksum");
   cl.parse();
@@ -175,6 +176,15 @@ int main(int argc, char** argv) {
   o.checksum = cl.has("--checksum");
   o.age = !cl.has("--no-age");
   parallel::set_threads(o.threads);
+  // Which copy of the batched force loop (force_loop.hpp): the CPU's choice unless forced.
+  const std::string kernel = cl.get_string("--kernel", "", {"", "native", "avx2"});
+  if (kernel == "native") contact::batched_kernel() = contact::lanes_kernel::native;
+  if (kernel == "avx2") {
+    if (!contact::has_avx2_kernel || contact::batched_kernel() != contact::lanes_kernel::avx2) {
+      std::fprintf(stderr, "bench_shear: --kernel avx2: this build or CPU has no AVX2 copy of the force loop\n");
+      return 1;
+    }
+  }
   try {
     const bool frictional = o.law == "linear" || o.law == "hertz";
     const std::string shape = (o.law == "hertz" || o.law == "hertz_frictionless") ? "hertz" : "linear";

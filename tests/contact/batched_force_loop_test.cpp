@@ -34,15 +34,15 @@ constexpr bool exact_expected = true;
 #endif
 
 /// |a − b| within a relative round-off budget of the scale s (or exact where expected).
-bool same(double a, double b, double s, double rel) {
+[[maybe_unused]] bool same(double a, double b, double s, double rel) {
   if (exact_expected) return a == b;
   return std::abs(a - b) <= rel * std::max(s, 1e-300);
 }
-bool same(const vec3& a, const vec3& b, double s, double rel) {
+[[maybe_unused]] bool same(const vec3& a, const vec3& b, double s, double rel) {
   return same(a.x, b.x, s, rel) && same(a.y, b.y, s, rel) && same(a.z, b.z, s, rel);
 }
 
-double max_norm(const std::vector<vec3>& v) {
+[[maybe_unused]] double max_norm(const std::vector<vec3>& v) {
   double m = 0;
   for (const auto& x : v) m = std::max(m, norm(x));
   return m;
@@ -56,13 +56,13 @@ static_assert(contact::loop_detail::has_lanes<contact::hertz_frictionless>);
 static_assert(!contact::loop_detail::has_lanes<scalar_only<contact::linear_spring_dashpot>>);
 using clipped_linear = contact::spring_dashpot<contact::linear_shape, true, true>;
 
-TEST_CASE_TEMPLATE("lanes: each lane of the law equals the scalar law", Law, contact::linear_spring_dashpot,
-                   contact::hertz_mindlin, contact::linear_frictionless, contact::hertz_frictionless,
-                   clipped_linear) {
+/// Each of W lanes of Law's lane form against its scalar form.
+template <class Law, int W>
+void check_lanes_equal_scalar() {
+  CAPTURE(W);
   // Random contacts from gentle to violent, with u_t from zero to far past the Coulomb cone
   // (so both stuck and sliding lanes occur in one batch), an exactly zero tangential force (the
   // scale = 0 branch), and parameter sets with k_t = 0 and μ = 0.
-  constexpr int W = contact::lanes::width;
   const counter_rng rng(17, 3);
   std::uint64_t c = 0;
   int stuck_seen = 0, sliding_seen = 0;
@@ -73,8 +73,8 @@ TEST_CASE_TEMPLATE("lanes: each lane of the law equals the scalar law", Law, con
     for (int batch = 0; batch < 200; ++batch) {
       contact::geometry g[W];
       typename Law::history h[W];
-      contact::lanes::geometry gl;
-      contact::lanes::vec utl;
+      contact::lanes::basic_geometry<W> gl;
+      contact::lanes::basic_vec<W> utl;
       for (int l = 0; l < W; ++l) {
         vec3 n{rng.normal(c++), rng.normal(c++), rng.normal(c++)};
         n *= 1.0 / norm(n);
@@ -91,7 +91,7 @@ TEST_CASE_TEMPLATE("lanes: each lane of the law equals the scalar law", Law, con
           if (batch == 0 && l == 0) h[l].ut = {}, g[l].vt = {};  // F_t = 0 exactly
         }
       }
-      auto lane = [&](auto get) { return contact::lanes::gather([&](int l) { return get(l); }); };
+      auto lane = [&](auto get) { return contact::lanes::gather<W>([&](int l) { return get(l); }); };
       gl.n = {lane([&](int l) { return g[l].n.x; }), lane([&](int l) { return g[l].n.y; }),
               lane([&](int l) { return g[l].n.z; })};
       gl.delta = lane([&](int l) { return g[l].delta; });
@@ -104,7 +104,7 @@ TEST_CASE_TEMPLATE("lanes: each lane of the law equals the scalar law", Law, con
         utl = {lane([&](int l) { return h[l].ut.x; }), lane([&](int l) { return h[l].ut.y; }),
                lane([&](int l) { return h[l].ut.z; })};
       const double dt = 1e-4;
-      const contact::lanes::force_pair out = Law::evaluate(prm, gl, utl, dt);
+      const contact::lanes::basic_force_pair<W> out = Law::evaluate(prm, gl, utl, dt);
       for (int l = 0; l < W; ++l) {
         const contact::force_pair ref = Law::evaluate(prm, g[l], h[l], dt);
         // Round-off budget with FMA: a few ulps of the largest term, 1e-13 of |F|.
@@ -125,60 +125,79 @@ TEST_CASE_TEMPLATE("lanes: each lane of the law equals the scalar law", Law, con
   }
 }
 
+TEST_CASE_TEMPLATE("lanes: each lane of the law equals the scalar law", Law, contact::linear_spring_dashpot,
+                   contact::hertz_mindlin, contact::linear_frictionless, contact::hertz_frictionless,
+                   clipped_linear) {
+  // The native width and 4 lanes (the AVX2 copy of the loop in a baseline build; here compiled
+  // for this translation unit's target, which checks the lane arithmetic, not the AVX2 code).
+  check_lanes_equal_scalar<Law, contact::lanes::width>();
+  if constexpr (contact::lanes::width != 4) check_lanes_equal_scalar<Law, 4>();
+}
+
 TEST_CASE_TEMPLATE("batched loop: a sheared dense box follows the scalar loop", Law, contact::linear_spring_dashpot,
                    contact::hertz_mindlin, contact::linear_frictionless) {
   // 400 steps of the 6 d box at ν = 0.62 (≈ 260 particles, ≈ 8 t_c), sampling every 7th step, OP
   // ages tracked: trajectories, contact records and the sampled per-contact forces must agree.
   // With FMA the paths differ by round-off that the chaotic dynamics amplifies; 1e-9 relative
   // leaves a factor 10⁶ over the 1e-15 start for the growth over ~8 collision times.
-  scenes::homogeneous_shear_params hp;
-  hp.box = 6;
-  hp.kstar = 1e5;
-  using lanes_sim = simulation<Law, boundary::lees_edwards>;
-  using scalar_sim = simulation<scalar_only<Law>, boundary::lees_edwards>;
-  lanes_sim a;
-  scalar_sim b;
-  scenes::setup_homogeneous_shear(a, hp);
-  scenes::setup_homogeneous_shear(b, hp);
-  REQUIRE(a.parts.size() == b.parts.size());
-  for (int s = 1; s <= 400; ++s) {
-    if (s % 7 == 0) {
-      a.template advance<true>();
-      b.template advance<true>();
-    } else {
-      a.advance();
-      b.advance();
+  // Every copy of the batched loop this build has and this CPU runs (force_loop.hpp).
+  std::vector<contact::lanes_kernel> kernels{contact::lanes_kernel::native};
+  if (contact::has_avx2_kernel && contact::batched_kernel() == contact::lanes_kernel::avx2)
+    kernels.push_back(contact::lanes_kernel::avx2);
+  const contact::lanes_kernel chosen = contact::batched_kernel();
+  for (const auto kernel : kernels) {
+    contact::batched_kernel() = kernel;
+    CAPTURE(contact::batched_kernel_name());
+    scenes::homogeneous_shear_params hp;
+    hp.box = 6;
+    hp.kstar = 1e5;
+    using lanes_sim = simulation<Law, boundary::lees_edwards>;
+    using scalar_sim = simulation<scalar_only<Law>, boundary::lees_edwards>;
+    lanes_sim a;
+    scalar_sim b;
+    scenes::setup_homogeneous_shear(a, hp);
+    scenes::setup_homogeneous_shear(b, hp);
+    REQUIRE(a.parts.size() == b.parts.size());
+    for (int s = 1; s <= 400; ++s) {
+      if (s % 7 == 0) {
+        a.template advance<true>();
+        b.template advance<true>();
+      } else {
+        a.advance();
+        b.advance();
+      }
     }
+    const double L = hp.box, vs = max_norm(a.parts.velocity), ws = max_norm(a.parts.omega);
+    bool positions = true, velocities = true, spins = true;
+    for (std::size_t i = 0; i < a.parts.size(); ++i) {
+      positions = positions && same(a.parts.position[i], b.parts.position[i], L, 1e-9);
+      velocities = velocities && same(a.parts.velocity[i], b.parts.velocity[i], vs, 1e-9);
+      spins = spins && same(a.parts.omega[i], b.parts.omega[i], ws + 1e-300, 1e-9);
+    }
+    CHECK(positions);
+    CHECK(velocities);
+    CHECK(spins);
+    // Same list (same rebuild steps), so the records and samples correspond entry by entry.
+    REQUIRE(a.nlist.partner == b.nlist.partner);
+    REQUIRE(a.records.size() == b.records.size());
+    int touching = 0, flags = 0;
+    for (std::size_t k = 0; k < a.records.size(); ++k) {
+      touching += a.records[k].touching;
+      flags += a.records[k].touching != b.records[k].touching || a.records[k].stuck != b.records[k].stuck;
+      if constexpr (Law::has_tangential) CHECK(same(a.records[k].ut, b.records[k].ut, 1e-3, 1e-9));
+      CHECK(same(a.records[k].age, b.records[k].age, 1.0, 1e-12));
+    }
+    CHECK(touching > 100);  // a dense box: the comparison covered many live contacts
+    CHECK(flags == 0);
+    double fscale = 0;
+    for (const auto& smp : a.samples) fscale = std::max(fscale, norm(smp.fn));
+    bool samples = true;
+    for (std::size_t k = 0; k < a.samples.size(); ++k)
+      samples = samples && same(a.samples[k].fn, b.samples[k].fn, fscale, 1e-9) &&
+                same(a.samples[k].ft, b.samples[k].ft, fscale, 1e-9) && same(a.samples[k].r, b.samples[k].r, L, 1e-9);
+    CHECK(samples);
   }
-  const double L = hp.box, vs = max_norm(a.parts.velocity), ws = max_norm(a.parts.omega);
-  bool positions = true, velocities = true, spins = true;
-  for (std::size_t i = 0; i < a.parts.size(); ++i) {
-    positions = positions && same(a.parts.position[i], b.parts.position[i], L, 1e-9);
-    velocities = velocities && same(a.parts.velocity[i], b.parts.velocity[i], vs, 1e-9);
-    spins = spins && same(a.parts.omega[i], b.parts.omega[i], ws + 1e-300, 1e-9);
-  }
-  CHECK(positions);
-  CHECK(velocities);
-  CHECK(spins);
-  // Same list (same rebuild steps), so the records and samples correspond entry by entry.
-  REQUIRE(a.nlist.partner == b.nlist.partner);
-  REQUIRE(a.records.size() == b.records.size());
-  int touching = 0, flags = 0;
-  for (std::size_t k = 0; k < a.records.size(); ++k) {
-    touching += a.records[k].touching;
-    flags += a.records[k].touching != b.records[k].touching || a.records[k].stuck != b.records[k].stuck;
-    if constexpr (Law::has_tangential) CHECK(same(a.records[k].ut, b.records[k].ut, 1e-3, 1e-9));
-    CHECK(same(a.records[k].age, b.records[k].age, 1.0, 1e-12));
-  }
-  CHECK(touching > 100);  // a dense box: the comparison covered many live contacts
-  CHECK(flags == 0);
-  double fscale = 0;
-  for (const auto& smp : a.samples) fscale = std::max(fscale, norm(smp.fn));
-  bool samples = true;
-  for (std::size_t k = 0; k < a.samples.size(); ++k)
-    samples = samples && same(a.samples[k].fn, b.samples[k].fn, fscale, 1e-9) &&
-              same(a.samples[k].ft, b.samples[k].ft, fscale, 1e-9) && same(a.samples[k].r, b.samples[k].r, L, 1e-9);
-  CHECK(samples);
+  contact::batched_kernel() = chosen;
 }
 
 TEST_CASE("batched loop: one particle touching more pairs than a chunk holds") {

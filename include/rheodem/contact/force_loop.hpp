@@ -25,6 +25,13 @@
 #include "rheodem/neighbor/pair_history.hpp"
 #include "rheodem/neighbor/verlet_list.hpp"
 
+// A baseline x86-64 build (no AVX2 at compile time) also carries an AVX2 copy of the batched loop.
+#if RHEODEM_HAS_LANES && defined(__x86_64__) && !defined(__AVX2__) && !defined(RHEODEM_NO_DISPATCH)
+#define RHEODEM_LANES_DISPATCH 1
+#else
+#define RHEODEM_LANES_DISPATCH 0
+#endif
+
 namespace rheodem::contact {
 
 /// What a sampling step records per listed pair (or per particle–wall pair): the branch vector
@@ -61,11 +68,12 @@ inline int image_code(pair_image s) noexcept {
 }
 
 #if RHEODEM_HAS_LANES
-// GCC 12 with AVX-512 reports a false -Wmaybe-uninitialized inside _mm512_sqrt_pd
+// GCC 12 with AVX-512 reports a false -W(maybe-)uninitialized inside _mm512_sqrt_pd
 // (_mm512_undefined_pd as the pass-through operand of an all-true mask): silenced here only.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 /// Whether Law has the lanes form of evaluate (spring_dashpot.hpp); other laws use the scalar loop.
 template <class Law>
@@ -77,21 +85,23 @@ concept has_lanes = requires(const typename Law::params& prm, const lanes::geome
 /// pairs, three passes per chunk:
 ///  A (scalar, every listed pair): branch vector, overlap test, branch-free compaction of the
 ///    touching pairs into the chunk buffer; resets the record of a contact that has just ended;
-///  B (lanes): geometry and law for lanes::width touching pairs at a time (gathers from the
-///    particle arrays and the records, the history written back);
-///  C (scalar, touching pairs): Newton's third law into F and T, records' flags and ages,
-///    samples.
+///  B (lanes): geometry and law for W touching pairs at a time (gathers from the
+///    particle arrays and the records; the history, flags and ages written back);
+///  C (scalar, touching pairs): Newton's third law into F and T, samples.
 /// Forces reach F in the order of the scalar body (F[i] summed over its pairs first, then added),
 /// so both paths give the same bits unless a particle's list overflows a chunk, or FMA
 /// contraction differs between the two.
-template <bool Sample, class Law, class Boundary, class Record>
-double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
-                     std::vector<contact_sample>& samples, const typename Law::params& prm,
-                     const Boundary& box, double dt, const vec3* shift, std::size_t i_begin,
-                     std::size_t i_end, vec3* F, vec3* T) {
+/// Always inlined into the copy of the loop that calls it (one per instruction set, below), so
+/// its lane code is compiled for that copy's target.
+template <int W, bool Sample, class Law, class Boundary, class Record>
+RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
+                                          std::vector<contact_sample>& samples, const typename Law::params& prm,
+                                          const Boundary& box, double dt, const vec3* shift, std::size_t i_begin,
+                                          std::size_t i_end, vec3* F, vec3* T) {
   constexpr bool keep_records = Record::stores;
   constexpr bool tangential = Law::has_tangential;
-  constexpr int W = lanes::width;
+  using real = lanes::basic_real<W>;
+  using lvec = lanes::basic_vec<W>;
   // 256 pairs: the chunk (≈ 40 kB with its results) stays in L1; flushed at a particle boundary
   // once fewer than `slack` free slots remain, so only a list longer than slack is ever split.
   constexpr int capacity = 256, slack = 64;
@@ -103,7 +113,6 @@ double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<
     alignas(64) double fnx[capacity + W], fny[capacity + W], fnz[capacity + W];   // F_n (samples)
     alignas(64) double ftx[capacity + W], fty[capacity + W], ftz[capacity + W];   // F_t (samples)
     std::uint32_t k[capacity + W], i[capacity + W], j[capacity + W];
-    bool stuck[capacity + W];
   };
   chunk c;
   const vec3* const x = p.position.data();
@@ -113,12 +122,12 @@ double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<
   const double* const mass = p.mass.data();
   const std::uint32_t* const partner = nl.partner.data();
   const pair_image* const image = nl.image.data();
-  lanes::real ov_max(0.0);
+  real ov_max(0.0);
 
   // Passes B and C over the pos pairs of the chunk. pos is passed by value (and the chunk reset by
   // the caller) so that pass A keeps it in a register: a captured counter would be stored and
   // reloaded for every listed pair.
-  auto flush = [&](const int pos) {
+  auto flush = [&](const int pos) __attribute__((always_inline)) {
     if (pos == 0) return;
     // Pad to a whole number of lanes with copies of the last pair (identical inputs give
     // identical outputs, so the duplicate history write-back is harmless; pass C skips them).
@@ -132,70 +141,75 @@ double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<
     for (int b = 0; b < padded; b += W) {
       const std::uint32_t* const ib = c.i + b;
       const std::uint32_t* const jb = c.j + b;
-      const lanes::vec r{lanes::load(c.rx + b), lanes::load(c.ry + b), lanes::load(c.rz + b)};
-      const lanes::real rsum = lanes::load(c.rsum + b);
-      const lanes::real rl = sqrt(lanes::norm2(r)), inv_r = 1.0 / rl;
-      lanes::geometry g;
+      const lvec r{lanes::load<W>(c.rx + b), lanes::load<W>(c.ry + b), lanes::load<W>(c.rz + b)};
+      const real rsum = lanes::load<W>(c.rsum + b);
+      const real rl = sqrt(lanes::norm2(r)), inv_r = 1.0 / rl;
+      lanes::basic_geometry<W> g;
       g.n = inv_r * r;
       g.delta = rsum - rl;
       g.d = rsum;
-      const lanes::real mi = lanes::gather([&](int l) { return mass[ib[l]]; });
-      const lanes::real mj = lanes::gather([&](int l) { return mass[jb[l]]; });
+      const real mi = lanes::gather<W>([&](int l) { return mass[ib[l]]; });
+      const real mj = lanes::gather<W>([&](int l) { return mass[jb[l]]; });
       g.meff = mi * mj / (mi + mj);
       // v_i − v_j + ΔU(r): the boundary's streaming term per lane (zero, and folded away, for a
       // periodic box).
-      const lanes::vec vij{
-          lanes::gather([&](int l) {
+      const lvec vij{
+          lanes::gather<W>([&](int l) {
             return v[ib[l]].x - v[jb[l]].x + box.relative_streaming_velocity(vec3{c.rx[b + l], c.ry[b + l], c.rz[b + l]}).x;
           }),
-          lanes::gather([&](int l) {
+          lanes::gather<W>([&](int l) {
             return v[ib[l]].y - v[jb[l]].y + box.relative_streaming_velocity(vec3{c.rx[b + l], c.ry[b + l], c.rz[b + l]}).y;
           }),
-          lanes::gather([&](int l) {
+          lanes::gather<W>([&](int l) {
             return v[ib[l]].z - v[jb[l]].z + box.relative_streaming_velocity(vec3{c.rx[b + l], c.ry[b + l], c.rz[b + l]}).z;
           })};
       g.vn = lanes::dot(vij, g.n);
-      lanes::real ai(0.0), aj(0.0);
-      lanes::vec ut{lanes::real(0.0), lanes::real(0.0), lanes::real(0.0)};
+      real ai(0.0), aj(0.0);
+      lvec ut{real(0.0), real(0.0), real(0.0)};
       if constexpr (tangential) {
-        ai = lanes::gather([&](int l) { return radius[ib[l]]; });
-        aj = lanes::gather([&](int l) { return radius[jb[l]]; });
-        const lanes::vec wi{lanes::gather([&](int l) { return w[ib[l]].x; }),
-                            lanes::gather([&](int l) { return w[ib[l]].y; }),
-                            lanes::gather([&](int l) { return w[ib[l]].z; })};
-        const lanes::vec wj{lanes::gather([&](int l) { return w[jb[l]].x; }),
-                            lanes::gather([&](int l) { return w[jb[l]].y; }),
-                            lanes::gather([&](int l) { return w[jb[l]].z; })};
+        ai = lanes::gather<W>([&](int l) { return radius[ib[l]]; });
+        aj = lanes::gather<W>([&](int l) { return radius[jb[l]]; });
+        const lvec wi{lanes::gather<W>([&](int l) { return w[ib[l]].x; }),
+                      lanes::gather<W>([&](int l) { return w[ib[l]].y; }),
+                      lanes::gather<W>([&](int l) { return w[ib[l]].z; })};
+        const lvec wj{lanes::gather<W>([&](int l) { return w[jb[l]].x; }),
+                      lanes::gather<W>([&](int l) { return w[jb[l]].y; }),
+                      lanes::gather<W>([&](int l) { return w[jb[l]].z; })};
         g.vt = vij - g.vn * g.n - lanes::cross(ai * wi + aj * wj, g.n);
         if constexpr (keep_records) {
           const std::uint32_t* const kb = c.k + b;
-          ut = {lanes::gather([&](int l) { return records[kb[l]].history().ut.x; }),
-                lanes::gather([&](int l) { return records[kb[l]].history().ut.y; }),
-                lanes::gather([&](int l) { return records[kb[l]].history().ut.z; })};
+          ut = {lanes::gather<W>([&](int l) { return records[kb[l]].history().ut.x; }),
+                lanes::gather<W>([&](int l) { return records[kb[l]].history().ut.y; }),
+                lanes::gather<W>([&](int l) { return records[kb[l]].history().ut.z; })};
         }
       }
-      const lanes::force_pair fp = Law::evaluate(prm, g, ut, dt);
-      const lanes::vec f = fp.fn + fp.ft;
+      const lanes::basic_force_pair<W> fp = Law::evaluate(prm, g, ut, dt);
+      const lvec f = fp.fn + fp.ft;
       lanes::store(f.x, c.fx + b), lanes::store(f.y, c.fy + b), lanes::store(f.z, c.fz + b);
       if constexpr (Sample) {
         lanes::store(fp.fn.x, c.fnx + b), lanes::store(fp.fn.y, c.fny + b), lanes::store(fp.fn.z, c.fnz + b);
         lanes::store(fp.ft.x, c.ftx + b), lanes::store(fp.ft.y, c.fty + b), lanes::store(fp.ft.z, c.ftz + b);
       }
       if constexpr (tangential) {
-        const lanes::vec nxft = lanes::cross(g.n, fp.ft);  // (A.8): τ_i = −ℓ_i n × F_t, τ_j = −ℓ_j n × F_t
-        const lanes::real li = -Law::lever::arm(ai, g.delta), lj = -Law::lever::arm(aj, g.delta);
+        const lvec nxft = lanes::cross(g.n, fp.ft);  // (A.8): τ_i = −ℓ_i n × F_t, τ_j = −ℓ_j n × F_t
+        const real li = -Law::lever::arm(ai, g.delta), lj = -Law::lever::arm(aj, g.delta);
         lanes::store(li * nxft.x, c.tix + b), lanes::store(li * nxft.y, c.tiy + b), lanes::store(li * nxft.z, c.tiz + b);
         lanes::store(lj * nxft.x, c.tjx + b), lanes::store(lj * nxft.y, c.tjy + b), lanes::store(lj * nxft.z, c.tjz + b);
-        if constexpr (keep_records) {
-          const int live = std::min(W, pos - b);
-          for (int l = 0; l < live; ++l) {
-            auto& h = records[c.k[b + l]].history();
-            h.ut = {ut.x[l], ut.y[l], ut.z[l]};
+      }
+      // The records of the live lanes, here rather than in pass C: their cache lines were just
+      // read for the history.
+      if constexpr (keep_records) {
+        const int live = std::min(W, pos - b);
+        for (int l = 0; l < live; ++l) {
+          auto& rec = records[c.k[b + l]];
+          if constexpr (tangential) rec.history().ut = {ut.x[l], ut.y[l], ut.z[l]};
+          rec.touching = true;
+          if constexpr (Record::tracked) {
+            rec.age += dt;
+            rec.stuck = fp.stuck[l];
           }
         }
       }
-      if constexpr (Record::tracked)
-        for (int l = 0; l < W; ++l) c.stuck[b + l] = fp.stuck[l];
       ov_max = max(ov_max, g.delta / rsum);
     }
     // Pass C, in the scalar body's order: F[i] takes the sum over its pairs, F[j] each pair.
@@ -215,14 +229,6 @@ double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<
         ti += vec3{c.tix[q], c.tiy[q], c.tiz[q]};
         T[j] += vec3{c.tjx[q], c.tjy[q], c.tjz[q]};
       }
-      if constexpr (keep_records) {
-        auto& rec = records[c.k[q]];
-        rec.touching = true;
-        if constexpr (Record::tracked) {
-          rec.age += dt;
-          rec.stuck = c.stuck[q];
-        }
-      }
       if constexpr (Sample) {
         samples[c.k[q]] = {vec3{c.rx[q], c.ry[q], c.rz[q]}, vec3{c.fnx[q], c.fny[q], c.fnz[q]},
                            vec3{c.ftx[q], c.fty[q], c.ftz[q]}};
@@ -233,17 +239,18 @@ double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<
   };
 
   // Pass A. The inner loop makes no call (a call would force its many live values out of
-  // registers): it runs over at most as many listed pairs as the chunk has free slots, and the
-  // chunk is flushed between those runs.
-  int pos = 0;
-  for (std::size_t i = i_begin; i < i_end; ++i) {
-    if (pos > capacity - slack) flush(pos), pos = 0;
-    const vec3 xi = x[i];
-    const double ai = radius[i];
-    // Bounds in locals: the chunk's uint32 stores could alias nl.offsets for the compiler.
-    std::uint32_t k = nl.offsets[i];
-    const std::uint32_t k_end = nl.offsets[i + 1];
-    for (;;) {
+  // registers): it runs over at most as many listed pairs as the chunk has free slots. A chunk
+  // takes whole lists while more than `slack` slots are free, or the part of a long list that
+  // fits (rare; see above); flush has this one call site, so inlining it costs one copy.
+  std::size_t i = i_begin;
+  // Bounds in locals: the chunk's uint32 stores could alias nl.offsets for the compiler.
+  std::uint32_t k = i_begin < i_end ? nl.offsets[i_begin] : 0;
+  while (i < i_end) {
+    int pos = 0;
+    do {
+      const vec3 xi = x[i];
+      const double ai = radius[i];
+      const std::uint32_t k_end = nl.offsets[i + 1];
       const std::uint32_t k_stop = std::min<std::uint32_t>(k_end, k + static_cast<std::uint32_t>(capacity - pos));
       for (; k < k_stop; ++k) {
         const std::uint32_t j = partner[k];
@@ -260,20 +267,70 @@ double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<
         c.k[pos] = k, c.i[pos] = static_cast<std::uint32_t>(i), c.j[pos] = j;
         pos += touching;
       }
-      if (k == k_end) break;
-      flush(pos), pos = 0;  // a list longer than the free slots: split (rare; see above)
-    }
+      if (k != k_end) break;  // the chunk is full inside i's list: flush, then go on with it
+      ++i;
+    } while (i < i_end && pos <= capacity - slack);
+    flush(pos);
   }
-  flush(pos);
   double mo = 0;
   for (int l = 0; l < W; ++l) mo = std::max(mo, static_cast<double>(ov_max[l]));
   return mo;
 }
+
+/// The batched loop at the native lane width of the translation unit.
+template <bool Sample, class Law, class Boundary, class Record>
+double batched_pairs_native(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
+                            std::vector<contact_sample>& samples, const typename Law::params& prm,
+                            const Boundary& box, double dt, const vec3* shift, std::size_t i_begin,
+                            std::size_t i_end, vec3* F, vec3* T) {
+  return batched_pairs<lanes::width, Sample, Law>(p, nl, records, samples, prm, box, dt, shift, i_begin, i_end, F, T);
+}
+
+#if RHEODEM_LANES_DISPATCH
+/// The same loop compiled for AVX2, 4 lanes, in a translation unit built for the x86-64
+/// baseline: run where the CPU has AVX2 (lanes_kernel below). target("avx2") does not enable
+/// FMA, so this copy computes the same bits as the native one and the scalar loop.
+template <bool Sample, class Law, class Boundary, class Record>
+[[gnu::target("avx2")]] double batched_pairs_avx2(particles& p, const neighbor::verlet_list& nl,
+                                                  std::vector<Record>& records, std::vector<contact_sample>& samples,
+                                                  const typename Law::params& prm, const Boundary& box, double dt,
+                                                  const vec3* shift, std::size_t i_begin, std::size_t i_end, vec3* F,
+                                                  vec3* T) {
+  return batched_pairs<4, Sample, Law>(p, nl, records, samples, prm, box, dt, shift, i_begin, i_end, F, T);
+}
+#endif
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
 #endif
 }  // namespace loop_detail
+
+/// Which copy of the batched force loop runs: `native` (the lane width the code is compiled for:
+/// 2 in a baseline x86-64 build) or `avx2` (4 lanes; only in a baseline x86-64 build, chosen at
+/// start-up where the CPU has AVX2). Both give the same bits; tests and benchmarks may force one
+/// (forcing avx2 on a CPU without AVX2 would stop at an illegal instruction).
+enum class lanes_kernel { native, avx2 };
+inline lanes_kernel& batched_kernel() noexcept {
+  static lanes_kernel k = [] {
+#if RHEODEM_LANES_DISPATCH
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2")) return lanes_kernel::avx2;
+#endif
+    return lanes_kernel::native;
+  }();
+  return k;
+}
+/// Whether this build has the AVX2 copy (a baseline x86-64 build with GCC or Clang).
+inline constexpr bool has_avx2_kernel = RHEODEM_LANES_DISPATCH;
+/// The lanes of the batched loop as it runs now, e.g. "avx2, 4 lanes" (benchmark reports).
+inline const char* batched_kernel_name() noexcept {
+#if RHEODEM_HAS_LANES
+  if (batched_kernel() == lanes_kernel::avx2) return "avx2, 4 lanes";
+  return lanes::width == 8 ? "native, 8 lanes" : lanes::width == 4 ? "native, 4 lanes" : "native, 2 lanes";
+#else
+  return "scalar";
+#endif
+}
 
 /// The same law with its lanes form hidden (the derived evaluate hides the base's overloads): the
 /// force loop then takes its scalar path. The reference the batched path is tested and
@@ -375,11 +432,16 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
   };
 
   // The batched path (lanes.hpp) where the law has a lanes form; else the scalar body.
+  [[maybe_unused]] const lanes_kernel kernel = batched_kernel();
   auto run = [&](std::size_t b, std::size_t e, vec3* F, vec3* T) {
 #if RHEODEM_HAS_LANES
-    if constexpr (loop_detail::has_lanes<Law>)
-      return loop_detail::batched_pairs<Sample, Law>(p, nl, records, samples, prm, box, dt, shift.data(), b, e, F, T);
-    else
+    if constexpr (loop_detail::has_lanes<Law>) {
+#if RHEODEM_LANES_DISPATCH
+      if (kernel == lanes_kernel::avx2)
+        return loop_detail::batched_pairs_avx2<Sample, Law>(p, nl, records, samples, prm, box, dt, shift.data(), b, e, F, T);
+#endif
+      return loop_detail::batched_pairs_native<Sample, Law>(p, nl, records, samples, prm, box, dt, shift.data(), b, e, F, T);
+    } else
 #endif
       return body(b, e, F, T);
   };

@@ -130,32 +130,37 @@ struct spring_dashpot {
   }
 
 #if RHEODEM_HAS_LANES
-  /// The same law for lanes::width contacts at once (the batched force loop). Each lane performs
+  /// The same law for W contacts at once (the batched force loop, lanes.hpp). Each lane performs
   /// exactly the operations of the scalar evaluate above, in the same order; the sliding branch
   /// becomes a blend. ut is the lanes' tangential history (unused by frictionless laws).
-  RHEODEM_LANES_INLINE static lanes::force_pair evaluate(const params& p, const lanes::geometry& g, lanes::vec& ut,
-                                    double dt) noexcept {
-    using lanes::real;
+  template <int W>
+  RHEODEM_LANES_INLINE static lanes::basic_force_pair<W> evaluate(const params& p, const lanes::basic_geometry<W>& g,
+                                                                 lanes::basic_vec<W>& ut, double dt) noexcept {
+    using real = lanes::basic_real<W>;
+    using mask = lanes::basic_mask<W>;
     const real f = Shape::factor(g.delta, g.d);
     real fn_mag = f * (p.kn * g.delta - p.gamma_n * g.meff * g.vn);
     if constexpr (ClipAttractive) fn_mag = lanes::select(fn_mag > 0, fn_mag, real(0.0));
-    lanes::force_pair out;
+    lanes::basic_force_pair<W> out;
     out.fn = fn_mag * g.n;
     if constexpr (Frictional) {
       ut = ut + dt * g.vt;
       ut = ut - dot(ut, g.n) * g.n;
       const real neg_f = -f;
       const real gm = p.gamma_t * g.meff;
-      lanes::vec ft = neg_f * (p.kt * ut + gm * g.vt);
+      lanes::basic_vec<W> ft = neg_f * (p.kt * ut + gm * g.vt);
       const real ft2 = norm2(ft);
       const real cap = p.mu * abs(fn_mag);
       out.stuck = ft2 < cap * cap;
-      const lanes::mask sliding = !out.stuck;
-      if (any_of(sliding)) {
-        const lanes::mask positive = ft2 > 0;
+      const mask sliding = !out.stuck;
+      // Always evaluated, no any_of(sliding) test: in a dense flow a fifth of the contacts slide,
+      // so that branch goes either way at random and its mispredictions cost more than the sqrt
+      // and division (measured: the linear kernel 10 % faster without it).
+      {
+        const mask positive = ft2 > 0;
         const real scale = lanes::select(positive, cap / sqrt(lanes::select(positive, ft2, real(1.0))), real(0.0));
         if (p.kt > 0) {
-          const lanes::vec damp_disp = (gm / p.kt) * g.vt;
+          const lanes::basic_vec<W> damp_disp = (gm / p.kt) * g.vt;
           ut = lanes::select(sliding, scale * (ut + damp_disp) - damp_disp, ut);
         }
         ft = lanes::select(sliding, scale * ft, ft);
@@ -163,7 +168,7 @@ struct spring_dashpot {
       out.ft = ft;
     } else {
       out.ft = {real(0.0), real(0.0), real(0.0)};
-      out.stuck = lanes::mask(false);
+      out.stuck = mask(false);
       (void)ut;
       (void)dt;
     }
