@@ -12,7 +12,7 @@
 //  - stress ratio: minimise Σ [μ_model(μ_p, I) − μ_DEM]², I = γ̂/√p̂_DEM (= |γ̇| d/√(p/ρ_s)).
 //    Free: dmu, I0 (as ln I0), the μ_c(μ_p) law chosen the same way as φ_c, optionally the
 //    exponent of (I0/I).
-// Both are solved by Levenberg–Marquardt (multiplicative damping of diag JᵀJ, as fit_op_logistic)
+// Both are solved by Levenberg–Marquardt (levenberg_marquardt.hpp, shared with fit_op_logistic)
 // with analytic Jacobians; standard errors are the linearised ones, s √diag((JᵀJ)⁻¹) with
 // s² = Σr²/(N − m).
 // Caveat: with φ_c free, a state within ~1e-3 of φ_c makes Σr² non-smooth in φ_c (∂ln p̂_qs/∂φ_c
@@ -29,9 +29,11 @@
 #include <set>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rheodem/closure/chialvo_sundaresan.hpp"
+#include "rheodem/closure/levenberg_marquardt.hpp"
 #include "rheodem/core/error.hpp"
 
 namespace rheodem::closure::chialvo {
@@ -241,62 +243,34 @@ inline double phi_c_and_gradient(const params& p, double mu_p, double& d0, doubl
   return p.phi_c_inf + (p.phi_c_0 - p.phi_c_inf) * e;
 }
 
-struct lm_outcome {
-  Eigen::VectorXd x;
-  Eigen::MatrixXd J;
-  Eigen::VectorXd r;
-  int iterations = 0;
-};
-
-/// Levenberg–Marquardt for residuals(x, r, J) -> false where x is outside the model's domain
-/// (such a step is rejected). Throws convergence_error after max_iterations.
+/// The shared solver (levenberg_marquardt.hpp), after checking that every fitted parameter moves
+/// some sample: a parameter of a regime no sample is in would make JᵀJ singular.
 template <class Residuals>
-lm_outcome levenberg_marquardt(Residuals&& residuals, Eigen::VectorXd x, Eigen::Index n, int max_iterations,
-                               double tolerance, const std::vector<slot>& slots, const char* who) {
-  const Eigen::Index m = x.size();
-  Eigen::VectorXd r(n), rt(n);
-  Eigen::MatrixXd J(n, m), Jt(n, m);
-  if (!residuals(x, r, J) || !r.allFinite() || !J.allFinite())
-    throw domain_error(std::string(who) + ": model at the start parameters", 0.0, "finite for every sample");
-  for (Eigen::Index k = 0; k < m; ++k)
-    if (J.col(k).norm() == 0.0)
-      throw domain_error(std::string("sensitivity of the samples to ") + slot_name(slots[static_cast<std::size_t>(k)]),
-                         0.0, "> 0 (no sample in the regime that parameter describes)");
-  double cost = r.squaredNorm(), damping = 1e-3;
-  for (int it = 1; it <= max_iterations; ++it) {
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    const Eigen::VectorXd g = J.transpose() * r;
-    bool accepted = false;
-    for (int tries = 0; tries < 60 && !accepted; ++tries) {
-      Eigen::MatrixXd A = JtJ;
-      A.diagonal() *= (1.0 + damping);
-      const Eigen::VectorXd step = A.ldlt().solve(-g);
-      if (!step.allFinite()) {
-        damping *= 4.0;
-        continue;
-      }
-      const Eigen::VectorXd xn = x + step;
-      if (residuals(xn, rt, Jt) && rt.allFinite() && Jt.allFinite() && rt.squaredNorm() <= cost) {
-        const bool small = step.lpNorm<Eigen::Infinity>() <= tolerance * (1.0 + x.lpNorm<Eigen::Infinity>());
-        const double old = cost;
-        x = xn;
-        r = rt;
-        J = Jt;
-        cost = r.squaredNorm();
-        damping = std::max(damping / 3.0, 1e-15);
-        accepted = true;
-        // stationary: the step or the relative decrease of Σr² is at rounding level
-        if (small || cost == 0.0 || old - cost <= 1e-15 * old) return {x, J, r, it};
-      } else {
-        damping *= 4.0;
-      }
-    }
-    if (!accepted) return {x, J, r, it};  // no descent left in floating point: at the minimum
-  }
-  throw convergence_error(std::string(who) + ": no convergence in " + std::to_string(max_iterations) + " iterations");
+fit::lm_result solve(Residuals&& residuals, const Eigen::VectorXd& x0, Eigen::Index n, int max_iterations,
+                     double tolerance, const std::vector<slot>& slots, const char* who) {
+  Eigen::VectorXd r(n);
+  Eigen::MatrixXd J(n, x0.size());
+  if (residuals(x0, r, J) && J.allFinite())
+    for (Eigen::Index k = 0; k < x0.size(); ++k)
+      if (J.col(k).norm() == 0.0)
+        throw domain_error(std::string("sensitivity of the samples to ") + slot_name(slots[static_cast<std::size_t>(k)]),
+                           0.0, "> 0 (no sample in the regime that parameter describes)");
+  return fit::levenberg_marquardt(residuals, x0, n, {max_iterations, tolerance, who});
 }
 
-inline fit_report finish(const lm_outcome& o, params fitted, const std::vector<slot>& slots, double rms_rel,
+/// rms and largest |relative error| of the samples at the fit, from each residual.
+template <class RelativeError>
+std::pair<double, double> relative_errors(Eigen::Index n, RelativeError&& relative_error) {
+  double s2 = 0, mx = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double rel = relative_error(i);
+    s2 += rel * rel;
+    mx = std::max(mx, std::abs(rel));
+  }
+  return {std::sqrt(s2 / static_cast<double>(n)), mx};
+}
+
+inline fit_report finish(const fit::lm_result& o, params fitted, const std::vector<slot>& slots, double rms_rel,
                          double max_rel) {
   const Eigen::Index n = o.r.size(), m = o.x.size();
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(o.J);
@@ -395,15 +369,10 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
     }
     return true;
   };
-  const auto o = fit_detail::levenberg_marquardt(residuals, fit_detail::get(p0, slots), n, opt.max_iterations,
-                                                 opt.tolerance, slots, "chialvo::fit_pressure");
-  double s2 = 0, mx = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double rel = std::expm1(o.r(i));
-    s2 += rel * rel;
-    mx = std::max(mx, std::abs(rel));
-  }
-  return fit_detail::finish(o, p0, slots, std::sqrt(s2 / static_cast<double>(n)), mx);
+  const auto o = fit_detail::solve(residuals, fit_detail::get(p0, slots), n, opt.max_iterations, opt.tolerance, slots,
+                                   "chialvo::fit_pressure");
+  const auto [rms, mx] = fit_detail::relative_errors(n, [&](Eigen::Index i) { return std::expm1(o.r(i)); });
+  return fit_detail::finish(o, p0, slots, rms, mx);
 }
 
 /// Least-squares calibration of the stress ratio μ(μ_p, I) at the measured I = γ̂/√p̂, from `start`.
@@ -449,15 +418,11 @@ inline fit_report fit_friction(std::span<const sample> samples, const params& st
     }
     return true;
   };
-  const auto o = fit_detail::levenberg_marquardt(residuals, fit_detail::get(p0, slots), n, opt.max_iterations,
-                                                 opt.tolerance, slots, "chialvo::fit_friction");
-  double s2 = 0, mx = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double rel = o.r(i) / samples[static_cast<std::size_t>(i)].friction;
-    s2 += rel * rel;
-    mx = std::max(mx, std::abs(rel));
-  }
-  return fit_detail::finish(o, p0, slots, std::sqrt(s2 / static_cast<double>(n)), mx);
+  const auto o = fit_detail::solve(residuals, fit_detail::get(p0, slots), n, opt.max_iterations, opt.tolerance, slots,
+                                   "chialvo::fit_friction");
+  const auto [rms, mx] = fit_detail::relative_errors(
+      n, [&](Eigen::Index i) { return o.r(i) / samples[static_cast<std::size_t>(i)].friction; });
+  return fit_detail::finish(o, p0, slots, rms, mx);
 }
 
 struct calibration {

@@ -25,6 +25,7 @@
 #include <string>
 
 #include "rheodem/closure/flow_state.hpp"
+#include "rheodem/closure/levenberg_marquardt.hpp"
 #include "rheodem/core/error.hpp"
 
 namespace rheodem::closure::fit {
@@ -144,7 +145,7 @@ struct logistic_fit {
   int iterations = 0;
 };
 
-/// Levenberg–Marquardt fit of the logistic OP curve. `guess.width <= 0` picks a start from the
+/// Levenberg–Marquardt fit (levenberg_marquardt.hpp) of the logistic OP curve. `guess.width <= 0` picks a start from the
 /// data (ρ_max from the largest sample, ν_half where ρ crosses half of it). Throws
 /// convergence_error if no step reduces the residual to a stationary point in max_iterations.
 inline logistic_fit fit_op_logistic(std::span<const double> nu, std::span<const double> rho, logistic guess = {0, 0, 0},
@@ -171,52 +172,23 @@ inline logistic_fit fit_op_logistic(std::span<const double> nu, std::span<const 
       if (dist < best) { best = dist; guess.nu_half = nu[i]; }
     }
   }
-  Eigen::Vector3d q(guess.rho_max, guess.nu_half, std::log(guess.width));
-  auto residuals = [&](const Eigen::Vector3d& v, Eigen::VectorXd& r) {
-    const logistic m{v(0), v(1), std::exp(v(2))};
-    for (Eigen::Index i = 0; i < n; ++i) r(i) = m(nu[i]) - rho[i];
-  };
-  Eigen::VectorXd r(n), rt(n);
-  Eigen::MatrixXd Jm(n, 3);
-  residuals(q, r);
-  double cost = r.squaredNorm(), damping = 1e-3;
-  for (int it = 1; it <= max_iterations; ++it) {
+  // Parameters (ρ_max, ν_half, ln w); ρ_max outside (0, 1] is outside the model's domain.
+  auto model = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+    if (!(q(0) > 0.0 && q(0) <= 1.0)) return false;
     const double w = std::exp(q(2));
     for (Eigen::Index i = 0; i < n; ++i) {
       const double z = std::exp(-(nu[i] - q(1)) / w);
       const double s = 1.0 / (1.0 + z);
-      Jm(i, 0) = s;
-      Jm(i, 1) = -q(0) * s * s * z / w;                    // ∂ρ/∂ν_half
-      Jm(i, 2) = -q(0) * s * s * z * (nu[i] - q(1)) / w;   // ∂ρ/∂ln w
+      r(i) = logistic{q(0), q(1), w}(nu[i]) - rho[i];
+      J(i, 0) = s;
+      J(i, 1) = -q(0) * s * s * z / w;                   // ∂ρ/∂ν_half
+      J(i, 2) = -q(0) * s * s * z * (nu[i] - q(1)) / w;  // ∂ρ/∂ln w
     }
-    const Eigen::Matrix3d JtJ = Jm.transpose() * Jm;
-    const Eigen::Vector3d g = Jm.transpose() * r;
-    if (g.lpNorm<Eigen::Infinity>() < 1e-15) return {{q(0), q(1), w}, std::sqrt(cost / n), it};
-    bool accepted = false;
-    for (int tries = 0; tries < 50 && !accepted; ++tries) {
-      Eigen::Matrix3d A = JtJ;
-      A.diagonal() *= (1.0 + damping);
-      const Eigen::Vector3d step = A.ldlt().solve(-g);
-      Eigen::Vector3d qn = q + step;
-      qn(0) = std::clamp(qn(0), 1e-6, 1.0);
-      residuals(qn, rt);
-      const double cn = rt.squaredNorm();
-      if (cn <= cost) {
-        const bool small = (qn - q).norm() <= 1e-12 * (1.0 + q.norm());
-        q = qn;
-        r = rt;
-        const double old = cost;
-        cost = cn;
-        damping = std::max(damping / 3.0, 1e-12);
-        accepted = true;
-        if (small || old - cn <= 1e-15 * old) return {{q(0), q(1), std::exp(q(2))}, std::sqrt(cost / n), it};
-      } else {
-        damping *= 4.0;
-      }
-    }
-    if (!accepted) return {{q(0), q(1), std::exp(q(2))}, std::sqrt(cost / n), it};  // at a minimum: no descent left
-  }
-  throw convergence_error("fit::fit_op_logistic: no convergence in " + std::to_string(max_iterations) + " iterations");
+    return true;
+  };
+  const Eigen::Vector3d q0(std::clamp(guess.rho_max, 1e-6, 1.0), guess.nu_half, std::log(guess.width));
+  const lm_result o = levenberg_marquardt(model, q0, n, {max_iterations, 1e-12, "fit::fit_op_logistic"});
+  return {{o.x(0), o.x(1), std::exp(o.x(2))}, std::sqrt(o.r.squaredNorm() / static_cast<double>(n)), o.iterations};
 }
 
 }  // namespace rheodem::closure::fit

@@ -67,6 +67,20 @@ inline int image_code(pair_image s) noexcept {
   return (s.sx + image_range) + image_side * ((s.sy + image_range) + image_side * (s.sz + image_range));
 }
 
+/// A listed pair as the force loop sees it: the branch vector r_ij = x_i − (x_j + image shift)
+/// and the contact distance a_i + a_j. One definition for the scalar body and the batched loop's
+/// pass A, so the two cannot drift apart.
+struct listed_pair {
+  vec3 r;
+  double rsum;
+  [[gnu::always_inline]] bool touching() const noexcept { return norm2(r) < rsum * rsum; }
+};
+[[gnu::always_inline]] inline listed_pair branch(const vec3& xi, double ai, const vec3* x, const double* radius,
+                                                 const vec3* shift, const pair_image* image, std::uint32_t j,
+                                                 std::uint32_t k) noexcept {
+  return {xi - (x[j] + shift[image_code(image[k])]), ai + radius[j]};
+}
+
 #if RHEODEM_HAS_LANES
 // GCC 12 with AVX-512 reports a false -W(maybe-)uninitialized inside _mm512_sqrt_pd
 // (_mm512_undefined_pd as the pass-through operand of an all-true mask): silenced here only.
@@ -254,16 +268,15 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
       const std::uint32_t k_stop = std::min<std::uint32_t>(k_end, k + static_cast<std::uint32_t>(capacity - pos));
       for (; k < k_stop; ++k) {
         const std::uint32_t j = partner[k];
-        const vec3 r = xi - (x[j] + shift[image_code(image[k])]);
-        const double rsum = ai + radius[j];
-        const int touching = norm2(r) < rsum * rsum;
+        const listed_pair pair = branch(xi, ai, x, radius, shift, image, j, k);
+        const int touching = pair.touching();
         // A record not touching is the default record: only a contact that has just ended needs
         // clearing. Written as one comparison of two flags, so the compiler emits one rarely
         // taken branch instead of a mispredicted one on the overlap test.
         if constexpr (keep_records)
           if (static_cast<int>(records[k].touching) > touching) records[k] = Record{};
         if constexpr (Sample) samples[k] = {};
-        c.rx[pos] = r.x, c.ry[pos] = r.y, c.rz[pos] = r.z, c.rsum[pos] = rsum;
+        c.rx[pos] = pair.r.x, c.ry[pos] = pair.r.y, c.rz[pos] = pair.r.z, c.rsum[pos] = pair.rsum;
         c.k[pos] = k, c.i[pos] = static_cast<std::uint32_t>(i), c.j[pos] = j;
         pos += touching;
       }
@@ -348,7 +361,8 @@ template <bool Sample, class Law, class Boundary, class Record>
 double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
                    std::vector<contact_sample>& samples, const typename Law::params& prm,
                    const Boundary& box, double dt, force_scratch& scratch) {
-  using loop_detail::image_code;
+  using loop_detail::branch;
+  using loop_detail::listed_pair;
   constexpr bool keep_records = Record::stores;
   const std::size_t n = p.size();
   const int nt = std::min<int>(parallel::max_threads(), static_cast<int>(std::max<std::size_t>(n / 256, 1)));
@@ -379,10 +393,11 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
       vec3 fi{}, ti{};
       for (std::uint32_t k = nl.offsets[i]; k < nl.offsets[i + 1]; ++k) {
         const std::uint32_t j = partner[k];
-        const vec3 r = xi - (x[j] + shift[image_code(image[k])]);
-        const double rsum = ai + radius[j];
+        const listed_pair pair = branch(xi, ai, x, radius, shift.data(), image, j, k);
+        const vec3& r = pair.r;
+        const double rsum = pair.rsum;
         const double r2 = norm2(r);
-        if (r2 >= rsum * rsum) {
+        if (!pair.touching()) {
           // A record not touching is the default record (scatter and this reset keep it so):
           // only a contact that has just ended needs clearing.
           if constexpr (keep_records)

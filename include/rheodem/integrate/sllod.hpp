@@ -60,29 +60,27 @@ inline void drift(particles& p, const Boundary& b, double h) noexcept {
   for (std::size_t i = 0; i < n; ++i) drift_one(p.position[i], p.velocity[i], b, h);
 }
 
+/// kick(h) and spin_kick(h), then, if Drift, drift(h_drift): one pass over the particles.
+template <bool Drift, class Boundary>
+inline void kick_spin_pass(particles& p, const Boundary& b, double h, [[maybe_unused]] double h_drift) noexcept {
+  const std::size_t n = p.n_owned();
+  const double g = b.shear_rate();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    kick_one<Boundary>(p.velocity[i], p.inv_mass[i] * p.force[i], h, g);
+    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
+    if constexpr (Drift) drift_one(p.position[i], p.velocity[i], b, h_drift);
+  }
+}
 /// kick(h) and spin_kick(h) in one pass.
 template <class Boundary>
 inline void kick_spin(particles& p, const Boundary& b, double h) noexcept {
-  const std::size_t n = p.n_owned();
-  const double g = b.shear_rate();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    kick_one<Boundary>(p.velocity[i], p.inv_mass[i] * p.force[i], h, g);
-    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
-  }
+  kick_spin_pass<false>(p, b, h, 0.0);
 }
-
 /// kick(h), spin_kick(h), then drift(h_drift), in one pass.
 template <class Boundary>
 inline void kick_spin_drift(particles& p, const Boundary& b, double h, double h_drift) noexcept {
-  const std::size_t n = p.n_owned();
-  const double g = b.shear_rate();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    kick_one<Boundary>(p.velocity[i], p.inv_mass[i] * p.force[i], h, g);
-    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
-    drift_one(p.position[i], p.velocity[i], b, h_drift);
-  }
+  kick_spin_pass<true>(p, b, h, h_drift);
 }
 
 /// Lab velocity of particle i (peculiar + streaming when sheared).

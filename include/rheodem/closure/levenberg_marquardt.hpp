@@ -1,0 +1,81 @@
+// rheodem/closure/levenberg_marquardt.hpp — the one nonlinear least-squares solver of the
+// calibrations (fit.hpp's logistic OP curve, chialvo_fit.hpp's pressure and stress-ratio fits).
+//
+// Levenberg–Marquardt with multiplicative damping of diag(JᵀJ) (Marquardt's scaling, so the step
+// does not depend on the units of the parameters): a step that lowers Σr² is accepted and the
+// damping relaxed ×1/3, a step that does not (or leaves the model's domain, or is not finite) is
+// rejected and the damping raised ×4. Stops at a stationary point: the step or the relative decrease
+// of Σr² at rounding level, or no descent left in floating point. Calibration allocates (Eigen
+// dynamic matrices); it is not an evaluation path.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <string>
+
+#include "rheodem/core/error.hpp"
+
+namespace rheodem::closure::fit {
+
+struct lm_options {
+  int max_iterations = 500;
+  double tolerance = 1e-12;                 ///< stop when |step|_∞ ≤ tolerance (1 + |x|_∞)
+  const char* who = "levenberg_marquardt";  ///< names the fit in errors
+};
+
+struct lm_result {
+  Eigen::VectorXd x;  ///< the parameters at the minimum
+  Eigen::MatrixXd J;  ///< the Jacobian there (for standard errors)
+  Eigen::VectorXd r;  ///< the residuals there
+  int iterations = 0;
+};
+
+/// Minimises Σ r_i(x)² over x from `x`, for n residuals. `model(x, r, J)` fills r (n) and
+/// J = ∂r/∂x (n × dim x) and returns false where x lies outside the model's domain (such a step is
+/// rejected). Throws domain_error if the model is not finite at the start, convergence_error after
+/// max_iterations.
+template <class Model>
+lm_result levenberg_marquardt(Model&& model, Eigen::VectorXd x, Eigen::Index n, const lm_options& opt = {}) {
+  rheodem::detail::require_positive("max_iterations", opt.max_iterations);
+  const Eigen::Index m = x.size();
+  Eigen::VectorXd r(n), rt(n);
+  Eigen::MatrixXd J(n, m), Jt(n, m);
+  if (!model(x, r, J) || !r.allFinite() || !J.allFinite())
+    throw domain_error(std::string(opt.who) + ": model at the start parameters", 0.0, "finite for every sample");
+  double cost = r.squaredNorm(), damping = 1e-3;
+  for (int it = 1; it <= opt.max_iterations; ++it) {
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool accepted = false;
+    for (int tries = 0; tries < 60 && !accepted; ++tries) {
+      Eigen::MatrixXd A = JtJ;
+      A.diagonal() *= (1.0 + damping);
+      const Eigen::VectorXd step = A.ldlt().solve(-g);
+      if (!step.allFinite()) {
+        damping *= 4.0;
+        continue;
+      }
+      const Eigen::VectorXd xn = x + step;
+      if (model(xn, rt, Jt) && rt.allFinite() && Jt.allFinite() && rt.squaredNorm() <= cost) {
+        const bool small = step.lpNorm<Eigen::Infinity>() <= opt.tolerance * (1.0 + x.lpNorm<Eigen::Infinity>());
+        const double old = cost;
+        x = xn;
+        r = rt;
+        J = Jt;
+        cost = r.squaredNorm();
+        damping = std::max(damping / 3.0, 1e-15);
+        accepted = true;
+        // stationary: the step or the relative decrease of Σr² is at rounding level
+        if (small || cost == 0.0 || old - cost <= 1e-15 * old) return {x, J, r, it};
+      } else {
+        damping *= 4.0;
+      }
+    }
+    if (!accepted) return {x, J, r, it};  // no descent left in floating point: at the minimum
+  }
+  throw convergence_error(std::string(opt.who) + ": no convergence in " + std::to_string(opt.max_iterations) +
+                          " iterations");
+}
+
+}  // namespace rheodem::closure::fit
