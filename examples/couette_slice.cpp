@@ -17,6 +17,8 @@
 #include <iostream>
 #include <numbers>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "cli.hpp"
 #include "rheodem/core/parallel.hpp"
@@ -80,6 +82,11 @@ void prepare(couette_state<System>& st, const scenes::couette_slice_params& p, c
   st.warmup_steps = static_cast<std::uint64_t>(std::llround(plan.warmup / st.sim.dt));
 }
 
+template <class T>
+inline constexpr bool is_vector = false;
+template <class T>
+inline constexpr bool is_vector<std::vector<T>> = true;
+
 /// Save the whole run: simulation, geometry, sampler state, counters and the scene parameters.
 template <class System>
 void save(const std::string& file, const couette_state<System>& st, const scenes::couette_slice_params& p) {
@@ -88,15 +95,10 @@ void save(const std::string& file, const couette_state<System>& st, const scenes
   x.put("geometry", st.geometry);
   x.put("settle", st.settle);
   x.put("shear_step", st.shear_step);
-  const auto& m = st.sampler;
-  x.put("sampler.geometry", m.geometry);
-  x.put("sampler.scalars", std::array<double, 4>{m.bed_threshold, m.bed_bin, m.t_star, m.bin_width});
-  x.put("sampler.force_sum", m.force_sum);
-  x.put("sampler.force_steps", m.force_steps);
-  const std::vector<const std::vector<double>*> arrays{&m.shear, &m.normal, &m.fixed_shear, &m.fixed_normal,
-      &m.height, &m.bed_top, &m.contacts, &m.enduring_contacts, &m.volume, &m.volume_norm, &m.vx_sum,
-      &m.count, &m.z_all, &m.z_enduring};
-  for (std::size_t k = 0; k < arrays.size(); ++k) x.put_array("sampler.array" + std::to_string(k), *arrays[k]);
+  scenes::couette_sampler::for_each_state(st.sampler, [&](const char* name, const auto& field) {
+    if constexpr (is_vector<std::remove_cvref_t<decltype(field)>>) x.put_array(std::string("sampler.") + name, field);
+    else x.put(std::string("sampler.") + name, field);
+  });
   io::save_checkpoint(file, st.sim, x);
 }
 
@@ -125,17 +127,11 @@ void resume(const std::string& file, couette_state<System>& st, const scenes::co
   st.geometry = x.get<boundary::couette_slice>("geometry");
   st.settle = x.get<scenes::settle_report>("settle");
   st.shear_step = x.get<std::uint64_t>("shear_step");
-  auto& m = st.sampler;
-  m.geometry = x.get<boundary::couette_slice>("sampler.geometry");
-  const auto sc = x.get<std::array<double, 4>>("sampler.scalars");
-  m.bed_threshold = sc[0]; m.bed_bin = sc[1]; m.t_star = sc[2]; m.bin_width = sc[3];
-  m.fixed_height = m.geometry.closed() ? m.geometry.length_z : 0.0;
-  m.force_sum = x.get<decltype(m.force_sum)>("sampler.force_sum");
-  m.force_steps = x.get<std::uint64_t>("sampler.force_steps");
-  const std::vector<std::vector<double>*> arrays{&m.shear, &m.normal, &m.fixed_shear, &m.fixed_normal,
-      &m.height, &m.bed_top, &m.contacts, &m.enduring_contacts, &m.volume, &m.volume_norm, &m.vx_sum,
-      &m.count, &m.z_all, &m.z_enduring};
-  for (std::size_t k = 0; k < arrays.size(); ++k) *arrays[k] = x.get_array<double>("sampler.array" + std::to_string(k));
+  scenes::couette_sampler::for_each_state(st.sampler, [&](const char* name, auto& field) {
+    using T = std::remove_cvref_t<decltype(field)>;
+    if constexpr (is_vector<T>) field = x.get_array<double>(std::string("sampler.") + name);
+    else field = x.get<T>(std::string("sampler.") + name);
+  });
   st.shear_steps = static_cast<std::uint64_t>(std::llround(plan.time / st.sim.dt));
   st.warmup_steps = static_cast<std::uint64_t>(std::llround(plan.warmup / st.sim.dt));
 }

@@ -61,6 +61,7 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 #include "rheodem/boundary/couette_slice.hpp"
@@ -446,6 +447,34 @@ public:
   std::uint64_t force_steps = 0;
   std::vector<double> shear, normal, fixed_shear, fixed_normal, height, bed_top, contacts, enduring_contacts;
   std::vector<double> volume, volume_norm, vx_sum, count, z_all, z_enduring;
+
+  /// Calls f(name, field) for every member of the state above (const or not with the sampler), so
+  /// that a checkpoint writes and reads one list; fixed_height is derived from the geometry.
+  template <class Self, class F>
+  static void for_each_state(Self& self, F&& f) {
+    f("geometry", self.geometry);
+    f("bed_threshold", self.bed_threshold);
+    f("bed_bin", self.bed_bin);
+    f("t_star", self.t_star);
+    f("bin_width", self.bin_width);
+    f("force_sum", self.force_sum);
+    f("force_steps", self.force_steps);
+    f("shear", self.shear);
+    f("normal", self.normal);
+    f("fixed_shear", self.fixed_shear);
+    f("fixed_normal", self.fixed_normal);
+    f("height", self.height);
+    f("bed_top", self.bed_top);
+    f("contacts", self.contacts);
+    f("enduring_contacts", self.enduring_contacts);
+    f("volume", self.volume);
+    f("volume_norm", self.volume_norm);
+    f("vx_sum", self.vx_sum);
+    f("count", self.count);
+    f("z_all", self.z_all);
+    f("z_enduring", self.z_enduring);
+    if constexpr (!std::is_const_v<Self>) self.fixed_height = self.geometry.closed() ? self.geometry.length_z : 0.0;
+  }
 
 private:
   std::size_t bin_of(double y) const noexcept {
