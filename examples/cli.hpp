@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "rheodem/core/error.hpp"
+
 namespace rheodem::cli {
 
 class parser {
@@ -113,5 +115,13 @@ private:
   std::set<std::string> valued_, switches_, set_;
   std::map<std::string, std::string> values_;
 };
+
+/// --resume: the checkpoint must hold the scene the flags describe (a flag that sets the scene
+/// must have the value it had when the checkpoint was written).
+inline void require_resumed_flag(const char* flag, double saved, double given) {
+  if (saved != given)
+    throw configuration_error(std::string("--resume: the checkpoint was written with ") + flag + " = " +
+                              std::to_string(saved) + ", the flags say " + std::to_string(given));
+}
 
 }  // namespace rheodem::cli

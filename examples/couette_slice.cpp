@@ -108,22 +108,17 @@ void resume(const std::string& file, couette_state<System>& st, const scenes::co
   io::checkpoint_extras x;
   io::load_checkpoint(file, st.sim, x);
   const auto saved = x.get<scenes::couette_slice_params>("params");
-  const auto differs = [](const char* flag, double a, double b) {
-    if (a != b)
-      throw configuration_error(std::string("--resume: the checkpoint was written with ") + flag + " = " +
-                                std::to_string(a) + ", the flags say " + std::to_string(b));
-  };
-  differs("--nu0", saved.nu0, p.nu0);
-  differs("--mu", saved.mu, p.mu);
-  differs("--mu-wall", saved.mu_wall, p.mu_wall);
-  differs("--e", saved.e, p.e);
-  differs("--kn", saved.kn, p.kn);
-  differs("--shear-rate", saved.shear_rate, p.shear_rate);
-  differs("--vz", saved.vz, p.vz);
-  differs("--box", saved.length_x, p.length_x);
-  differs("--dt-fraction", saved.dt_fraction, p.dt_fraction);
-  differs("--seed", static_cast<double>(saved.seed), static_cast<double>(p.seed));
-  differs("--closed", saved.closed ? 1.0 : 0.0, p.closed ? 1.0 : 0.0);
+  cli::require_resumed_flag("--nu0", saved.nu0, p.nu0);
+  cli::require_resumed_flag("--mu", saved.mu, p.mu);
+  cli::require_resumed_flag("--mu-wall", saved.mu_wall, p.mu_wall);
+  cli::require_resumed_flag("--e", saved.e, p.e);
+  cli::require_resumed_flag("--kn", saved.kn, p.kn);
+  cli::require_resumed_flag("--shear-rate", saved.shear_rate, p.shear_rate);
+  cli::require_resumed_flag("--vz", saved.vz, p.vz);
+  cli::require_resumed_flag("--box", saved.length_x, p.length_x);
+  cli::require_resumed_flag("--dt-fraction", saved.dt_fraction, p.dt_fraction);
+  cli::require_resumed_flag("--seed", static_cast<double>(saved.seed), static_cast<double>(p.seed));
+  cli::require_resumed_flag("--closed", saved.closed ? 1.0 : 0.0, p.closed ? 1.0 : 0.0);
   st.geometry = x.get<boundary::couette_slice>("geometry");
   st.settle = x.get<scenes::settle_report>("settle");
   st.shear_step = x.get<std::uint64_t>("shear_step");

@@ -98,18 +98,13 @@ struct shear_run {
     io::checkpoint_extras x;
     io::load_checkpoint(file, sim, x);
     const auto saved = x.get<scenes::homogeneous_shear_params>("scene");
-    const auto differs = [&](const char* name, double a, double b) {
-      if (a != b)
-        throw configuration_error(std::string("--resume: the checkpoint was written with ") + name + " = " +
-                                  std::to_string(a) + ", the flags say " + std::to_string(b));
-    };
-    differs("--nu", saved.nu, flags.nu);
-    differs("--mu", saved.mu, flags.mu);
-    differs("--e", saved.e, flags.e);
-    differs("--kstar", saved.kstar, flags.kstar);
-    differs("--box", saved.box, flags.box);
-    differs("--dt-fraction", saved.dt_fraction, flags.dt_fraction);
-    differs("--seed", static_cast<double>(saved.seed), static_cast<double>(flags.seed));
+    cli::require_resumed_flag("--nu", saved.nu, flags.nu);
+    cli::require_resumed_flag("--mu", saved.mu, flags.mu);
+    cli::require_resumed_flag("--e", saved.e, flags.e);
+    cli::require_resumed_flag("--kstar", saved.kstar, flags.kstar);
+    cli::require_resumed_flag("--box", saved.box, flags.box);
+    cli::require_resumed_flag("--dt-fraction", saved.dt_fraction, flags.dt_fraction);
+    cli::require_resumed_flag("--seed", static_cast<double>(saved.seed), static_cast<double>(flags.seed));
     scene = saved;
     averages.for_each_array([&](const std::string& name, auto& a) {
       a = x.get_array<typename std::decay_t<decltype(a)>::value_type>("avg." + name);
