@@ -10,9 +10,10 @@
 // with AVX, 8 with AVX-512). A baseline x86-64 build also compiles a copy of the batched loop
 // for AVX2 with W = 4 and selects it at run time (force_loop.hpp), so a portable binary gets
 // the wide lanes on a machine that has them. (W = 4 in SSE2 code, two registers per value, was
-// measured 1.37× slower than W = 2: GCC's lowering of the wide type spills.) Lane arithmetic performs the same IEEE operations in the same order as
-// the scalar law (no FMA unless the whole translation unit is compiled with it), so the scalar
-// loop, the baseline lanes and the AVX2 lanes give bit-identical results.
+// measured 1.37× slower than W = 2: GCC's lowering of the wide type spills.) Lane arithmetic
+// performs the same IEEE operations in the same order as the scalar law (no FMA unless the whole
+// translation unit is compiled with it), so the scalar loop, the baseline lanes and the AVX2
+// lanes give bit-identical results.
 //
 // RHEODEM_HAS_LANES is 0 (the force loop keeps its scalar path) without vector extensions or
 // with RHEODEM_NO_LANES defined.
