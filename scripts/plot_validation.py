@@ -42,11 +42,17 @@ def save(fig, name):
 rows = load("op_nu")
 if rows:
     fig, ax = plt.subplots(figsize=(5, 4))
+    all_nus = {r["nu"] for r in rows}
     for ks in sorted({r["kstar"] for r in rows}):
         for mu in sorted({r["mu"] for r in rows}):
             sel = sorted((r for r in rows if r["mu"] == mu and r["kstar"] == ks), key=lambda r: r["nu"])
+            if not sel:
+                continue
+            # a curve not run at every ν: markers only, so no line suggests the missing points
+            partial = len(sel) < len(all_nus)
             ax.errorbar([r["nu"] for r in sel], [r["op"] for r in sel], yerr=[r["op_err"] for r in sel],
-                        marker="o", capsize=2, label=f"μ_p={mu:g}, k*={ks:.0e}")
+                        marker="s" if partial else "o", linestyle="none" if partial else "-", capsize=2,
+                        label=f"μ_p={mu:g}, k*={ks:.0e}" + (" (partial)" if partial else ""))
     ax.set_xlabel("solid fraction ν")
     ax.set_ylabel("order parameter ρ")
     ax.set_title("OP vs ν, homogeneous shear, e = 0.7 (Figs. 3.7a, 4.5)")
