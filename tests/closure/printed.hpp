@@ -1,4 +1,5 @@
-// tests/closure/printed.hpp — compare against a reference value as printed in CLOSURES.md.
+// tests/closure/printed.hpp — compare against a reference value as printed (in a thesis table, or
+// by scripts/closure_reference_values.py).
 // A number printed with k decimals pins the true value to ±½·10^−k, so that is the tolerance
 // (plus 1e-12 relative for the round-off of our own evaluation): the tests are as tight as the
 // reference tables allow, and no tighter than they can justify.

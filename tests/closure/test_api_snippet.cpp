@@ -18,6 +18,6 @@ TEST_CASE("docs/closures_api.md snippet") {
   const double tau = rc::shear_stress(total);                          // -sigma_xy
   const double p = rc::mean_stress(total);                             // tr sigma / 3
   // --- snippet end ---
-  CHECK(tau == doctest::Approx(80.359).epsilon(1e-5));  // CLOSURES.md §5 table
+  CHECK(tau == doctest::Approx(80.359).epsilon(1e-5));  // scripts/closure_reference_values.py (ROP-KT, ρ = 0.5)
   CHECK(p == doctest::Approx(127.65).epsilon(1e-4));
 }

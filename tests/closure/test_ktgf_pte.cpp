@@ -43,7 +43,7 @@ TEST_CASE("KTGF dilute limit: p -> rho_s nu T and mu_s -> Lun's dilute viscosity
 }
 
 TEST_CASE("KTGF coefficients are positive and finite over the domain; kappa > 0 even for e < 0.61") {
-  // With the thesis' (41η − 33) typo, κ_coll turns negative for e < 0.61 (CLOSURES §10 (d)).
+  // With the thesis' (41η − 33) typo, κ_coll turns negative for e < 0.61 (docs/physics.md, corrections (d)).
   for (double nu : {0.01, 0.1, 0.3, 0.5, 0.6, 0.64, 0.6499}) {
     for (double e : {0.05, 0.3, 0.6, 0.7, 0.9, 1.0}) {
       for (double T : {1e-6, 1.0, 1e4}) {
@@ -124,7 +124,7 @@ TEST_CASE("PTE: explicit Euler, Newton and the closed form agree") {
 TEST_CASE("PTE: the thesis' fixed step dt = 0.02/gdot is stable at nu = 0.62 but not near nu_max") {
   const flow_state s = shear_state(0.62, 0.7);
   const double lambda = pte::make_balance(s).relaxation_rate();
-  CHECK(lambda == doctest::Approx(48.0).epsilon(0.02));  // CLOSURES §4.1: λ/γ̇ ≈ 48 (2 digits)
+  CHECK(lambda == doctest::Approx(48.0).epsilon(0.02));  // λ/γ̇ = 48.04 (scripts/closure_reference_values.py)
   pte::euler_options fixed;
   fixed.dt = 0.02;
   const auto r = pte::explicit_euler(s, {}, fixed);

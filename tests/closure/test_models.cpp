@@ -42,7 +42,7 @@ TEST_CASE("FSM full S&S form: reduces to 4.33 at T = 0, div u = 0; Savage term l
   const double pc = fsm::critical_pressure(0.62);
   const double ratio = shear_stress(fsm::stress_full(s)) / pc;
   CHECK(ratio == doctest::Approx(fsm::sin_phi({}) * std::sqrt(0.5 / (0.5 + s.T))).epsilon(1e-12));
-  CHECK(ratio > 0.381);  // CLOSURES §7: 0.381–0.383 with the Lun T at e = 0.7
+  CHECK(ratio > 0.381);  // 0.3829 (scripts/closure_reference_values.py); 0.381–0.383 for ν = 0.53–0.62
   CHECK(ratio < 0.383);
   // dilation (div u > 0) lowers, compaction raises the frictional pressure
   flow_state dil = shear_state(0.6, 1.0);

@@ -1,5 +1,10 @@
-// Reference values of CLOSURES.md (§2, §3, §5, §7, §8), computed there independently of this
-// code. Tolerance: ½ unit of the last printed digit (printed.hpp).
+// Reference values of the closures, computed independently of this code by
+// scripts/closure_reference_values.py, which writes every formula out again from its published
+// form (thesis chapter 4 with the corrections of docs/physics.md; Lun et al. 1984 in the MFIX
+// form, Johnson & Jackson 1987, Losert et al. 2000, Jop et al. 2006) in plain Python. Rerun it
+// with `/usr/bin/python3 scripts/closure_reference_values.py`: it prints each value beside the
+// string used here and exits non-zero if one disagrees. Tolerance: ½ unit of the last printed
+// digit (printed.hpp).
 #include <doctest/doctest.h>
 
 #include <string>
@@ -21,13 +26,13 @@ flow_state shear_state(double nu, double e, double gdot = 1.0) {
 }
 }  // namespace
 
-TEST_CASE("g0 (thesis 4.21, nu_max = 0.65) matches CLOSURES §2") {
+TEST_CASE("g0 (thesis 4.21, nu_max = 0.65) matches the reference values") {
   const radial_distribution g0{};
   CHECK(matches_printed(g0(0.45), "8.66849"));
   CHECK(matches_printed(g0(0.62), "63.989"));
 }
 
-TEST_CASE("KTGF at the Lun steady temperature matches the CLOSURES §3 table") {
+TEST_CASE("KTGF at the Lun steady temperature matches the reference table") {
   struct row { double nu, e; std::string g0, T, Talg, Talg2, p, mus, etamub, kappa, ratio; };
   const std::vector<row> rows = {
       {0.45, 0.7, "8.6685", "0.293287", "0.264827", "0.529654", "3.5951", "1.83859", "2.32182", "4.4792", "0.51142"},
@@ -60,12 +65,12 @@ TEST_CASE("KTGF at the Lun steady temperature matches the CLOSURES §3 table") {
     CHECK(matches_printed(c.conductivity, r.kappa));
     const Eigen::Matrix3d sig = ktgf::stress(s);
     CHECK(matches_printed(shear_stress(sig) / mean_stress(sig), r.ratio));
-    // At the steady state production τγ̇ = μ_s γ̇² equals the dissipation J (CLOSURES §3).
+    // At the steady state production τγ̇ = μ_s γ̇² equals the dissipation J (thesis 4.27).
     CHECK(c.mu_s == doctest::Approx(c.dissipation).epsilon(1e-12));
   }
 }
 
-TEST_CASE("ROP alpha, beta (A = +0.96) match the CLOSURES §5 table") {
+TEST_CASE("ROP alpha, beta (A = +0.96) match the reference table") {
   CHECK(matches_printed(rop::alpha(0.0), "0.97000"));
   CHECK(matches_printed(rop::beta(0.0), "0.96000"));
   CHECK(matches_printed(rop::alpha(0.2), "0.71616"));
@@ -87,7 +92,7 @@ TEST_CASE("ROP alpha, beta (A = +0.96) match the CLOSURES §5 table") {
   CHECK(matches_printed(g.beta, "0.410"));
 }
 
-TEST_CASE("ROP-KT at nu = 0.62, e = 0.7 matches CLOSURES §5") {
+TEST_CASE("ROP-KT at nu = 0.62, e = 0.7 matches the reference values") {
   flow_state s = shear_state(0.62, 0.7);
   struct row { double rho; std::string p, tau; };
   for (const row& r : {row{0.0, "45.895", "24.589"}, row{0.5, "127.65", "80.359"}, row{0.8, "560.40", "452.56"}}) {
@@ -98,7 +103,7 @@ TEST_CASE("ROP-KT at nu = 0.62, e = 0.7 matches CLOSURES §5") {
   }
 }
 
-TEST_CASE("FSM critical pressure p_c/Fr matches CLOSURES §7") {
+TEST_CASE("FSM critical pressure p_c/Fr matches the reference values") {
   const fsm::params p{};
   const std::vector<std::pair<double, std::string>> rows = {
       {0.53, "36.169"}, {0.55, "250"}, {0.57, "1495.36"}, {0.58, "3807.94"}, {0.60, "32000"}, {0.62, "592593"}};
@@ -112,12 +117,12 @@ TEST_CASE("FSM critical pressure p_c/Fr matches CLOSURES §7") {
   CHECK(fsm::critical_pressure(0.3, p) == 0.0);
 }
 
-TEST_CASE("Losert shear stress matches CLOSURES §8") {
+TEST_CASE("Losert shear stress matches the reference values") {
   CHECK(matches_printed(losert::shear_stress(shear_state(0.45, 0.7)), "16.7185"));
   CHECK(matches_printed(losert::shear_stress(shear_state(0.62, 0.7)), "462.421"));
 }
 
-TEST_CASE("mu(I) table (gdot = 1, d = 1, rho_s = 6/pi) matches CLOSURES §8") {
+TEST_CASE("mu(I) table (gdot = 1, d = 1, rho_s = 6/pi) matches the reference values") {
   const flow_state s = shear_state(0.6, 0.7);
   struct row { double P; std::string I, mu; };
   for (const row& r : {row{0.01, "13.8198", "0.638291"}, row{0.1, "4.37019", "0.627769"}, row{1, "1.38198", "0.599526"},
@@ -133,7 +138,7 @@ TEST_CASE("mu(I) table (gdot = 1, d = 1, rho_s = 6/pi) matches CLOSURES §8") {
   CHECK(matches_printed(mu_i::params{}.mu_2, "0.643468"));
 }
 
-TEST_CASE("Jop-KT (P = Lun p at the steady T, e = 0.7) matches CLOSURES §8") {
+TEST_CASE("Jop-KT (P = Lun p at the steady T, e = 0.7) matches the reference values") {
   struct row { double nu; std::string I, mu, tau; };
   for (const row& r : {row{0.45, "0.728862", "0.571050", "2.05298"}, row{0.62, "0.207124", "0.493326", "21.9621"}}) {
     CAPTURE(r.nu);
@@ -145,10 +150,11 @@ TEST_CASE("Jop-KT (P = Lun p at the steady T, e = 0.7) matches CLOSURES §8") {
 }
 
 TEST_CASE("Table 4.1 'PTE solution' is Eq. 4.28 with S_ijS_ij := gdot^2 (variant A)") {
-  // Thesis Table 4.1 (e = 0.7, gdot = 1): printed to 3 decimals (±5e-4). CLOSURES §4.3 finds a
-  // best fit at nu_max = 0.649–0.650 with a residual of at most 6–7e-4 at nu_max = 0.65; the
-  // tolerance 7e-4 is that bound, i.e. the test fails if the convention or K3 form is wrong
-  // (variant C, the 1993 K3, misses row 0.45 by 1e-2; the consistent convention halves T).
+  // Thesis Table 4.1 (e = 0.7, gdot = 1): printed to 3 decimals (±5e-4). At nu_max = 0.65 the
+  // largest residual is 6.5e-4 (row 0.45), and no nu_max rounds all five rows (the best, 0.6493,
+  // leaves 5.7e-4; scripts/closure_reference_values.py). The tolerance 7e-4 is that bound, i.e.
+  // the test fails if the convention or K3 form is wrong (variant C, the 1993 K3, misses row
+  // 0.45 by 1e-2; the consistent convention halves T).
   const pte::options thesis{.invariant = pte::strain_invariant::gdot_squared};
   const std::vector<std::pair<double, double>> table = {{0.45, 0.529}, {0.53, 0.514}, {0.58, 0.508}, {0.60, 0.505}, {0.62, 0.503}};
   for (const auto& row : table) {
@@ -156,14 +162,14 @@ TEST_CASE("Table 4.1 'PTE solution' is Eq. 4.28 with S_ijS_ij := gdot^2 (variant
     CAPTURE(nu);
     const flow_state s = shear_state(nu, 0.7);
     CHECK(std::abs(pte::algebraic_temperature(s, thesis) - T) <= 7e-4);
-    // Exactly twice the consistent value (CLOSURES: "B is exactly A/2").
+    // Exactly twice the consistent value: T ∝ S_ijS_ij in simple shear (tr D = 0).
     CHECK(pte::algebraic_temperature(s, thesis) == doctest::Approx(2.0 * pte::algebraic_temperature(s)).epsilon(1e-14));
   }
   // Variant C (MFIX 1993 / OpenFOAM K3) and variant E (Lun steady T with doubled production).
   const flow_state s45 = shear_state(0.45, 0.7);
-  // CLOSURES prints 0.51917; the value is 0.5191645, so that entry was rounded twice (via
-  // 0.519165). Tolerance: one unit (1e-5) of the printed last digit instead of one half.
-  CHECK(std::abs(pte::algebraic_temperature(s45, {.invariant = pte::strain_invariant::gdot_squared, .k3 = pte::k3_form::mfix_1993}) - 0.51917) <= 1e-5);
+  // 0.5191645 (scripts/closure_reference_values.py). An earlier hand tabulation printed 0.51917,
+  // rounded twice via 0.519165; the reference here is the value rounded once.
+  CHECK(matches_printed(pte::algebraic_temperature(s45, {.invariant = pte::strain_invariant::gdot_squared, .k3 = pte::k3_form::mfix_1993}), "0.51916"));
   CHECK(matches_printed(pte::steady_temperature(s45, {.invariant = pte::strain_invariant::gdot_squared}).T, "0.58657"));
   // alpha_visc = 1.6 (MFIX) column D(α 1.6).
   ktgf::params mfix;

@@ -25,7 +25,7 @@ TEST_CASE("ROP: split then inverse returns the original from both sides") {
 }
 
 TEST_CASE("ROP: the split matches the defining form sigma0 (alpha I + beta b)") {
-  const Eigen::Matrix3d sigma{{1.2, -0.3, 0.05}, {-0.3, 1.0, 0.0}, {0.05, 0.0, 0.8}};  // CLOSURES §5
+  const Eigen::Matrix3d sigma{{1.2, -0.3, 0.05}, {-0.3, 1.0, 0.0}, {0.05, 0.0, 0.8}};  // a synthetic stress
   for (double rho : {0.0, 0.2, 0.5, 0.8, 0.9, 1.0}) {
     const double s0 = mean_stress(sigma);
     const Eigen::Matrix3d b = sigma / s0 - Eigen::Matrix3d::Identity();

@@ -1,7 +1,7 @@
-// rheodem/closure/chialvo_sundaresan.hpp — beyond the thesis (SPEC §6.6): a soft-particle
+// rheodem/closure/chialvo_sundaresan.hpp — beyond the thesis: a soft-particle
 // rheology spanning the quasi-static, intermediate and inertial regimes, in the structure of
 // Chialvo, Sun & Sundaresan 2012 (PRE 85, 021305, "Bridging the rheology of granular flows in
-// three regimes"). CLOSURES.md §9.1.
+// three regimes").
 //
 // Why: at fixed ν a hard-sphere closure (KTGF, μ(I), FSM) gives either p ∝ γ̇² or rate
 // independence; the thesis' failing case (Fig. 4.12, ν = 0.62, μ_p = 0.1, τ and P ∝ γ̇ⁿ,

@@ -1,4 +1,5 @@
-// rheodem/closure/closure.hpp — umbrella header of the constitutive closures (SPEC §6).
+// rheodem/closure/closure.hpp — umbrella header of the constitutive closures (docs/physics.md,
+// Constitutive closures; API in docs/closures_api.md).
 #pragma once
 
 #include "rheodem/closure/flow_state.hpp"

@@ -1,5 +1,5 @@
 // rheodem/closure/fit.hpp — least-squares calibration of the OP models from DEM samples
-// (thesis §4.4, Eq. 4.10–4.11; SPEC §6.2). Fitting allocates (Eigen dynamic matrices); it is
+// (thesis §4.4, Eq. 4.10–4.11; docs/physics.md, Fitting). Fitting allocates (Eigen dynamic matrices); it is
 // calibration, not evaluation, so the allocation-free rule of the closures does not apply.
 //
 //  - fit_objective: (α, β, γ) of Gao's 4.2, or (α, β) of the linear 4.10, from N samples of the

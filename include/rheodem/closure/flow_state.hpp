@@ -1,5 +1,5 @@
 // rheodem/closure/flow_state.hpp — the local flow state every closure is a function of, and the
-// strain-rate kinematics shared by all of them (SPEC §2, §6; CLOSURES.md §0).
+// strain-rate kinematics shared by all of them (docs/physics.md, Conventions).
 //
 // Conventions: L_ij = ∂u_i/∂x_j; D = ½(L + Lᵀ) is the rate of strain; S = D − ⅓ tr(D) I its
 // deviator (thesis 4.17, with the δ_ij the thesis left out). Simple shear u_x = γ̇ y gives
@@ -18,7 +18,7 @@
 namespace rheodem::closure {
 
 /// Local state of a granular flow. Units are the caller's (SI or reduced); with the shear
-/// scaling d = m = 1, ρ_s = 6/π (SPEC §2).
+/// scaling d = m = 1, ρ_s = 6/π (docs/physics.md, Conventions).
 struct flow_state {
   double nu = 0.0;                                    ///< solid volume fraction ν
   double T = 0.0;                                     ///< granular temperature [m²/s²]

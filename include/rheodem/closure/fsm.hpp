@@ -1,5 +1,5 @@
 // rheodem/closure/fsm.hpp — frictional stress model (Srivastava & Sundaresan 2003) with the
-// Johnson–Jackson critical-state pressure (thesis 4.33–4.34; CLOSURES.md §7, §10 (k), (l)).
+// Johnson–Jackson critical-state pressure (thesis 4.33–4.34; docs/physics.md, corrections (k), (l)).
 //
 //   p_c(ν) = Fr (ν − ν_min)^r / (ν_max − ν)^s  for ν > ν_min, else 0                    (4.34)
 //   reduced (4.33):  σ = p_c [ I − √2 sinφ S/√(S:S) ]                     (∇·u = 0, no Θ term)

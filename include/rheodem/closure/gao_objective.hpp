@@ -1,5 +1,5 @@
 // rheodem/closure/gao_objective.hpp — Gao et al. (2005) objective order-parameter model
-// (thesis 4.2–4.8; CLOSURES.md §6):
+// (thesis 4.2–4.8; docs/physics.md):
 //
 //   σ^f = σ0 { α I + β b + γ [ b·b − ⅓ tr(b·b) I ] },   σ^s = σ − σ^f,   b = σ/σ0 − I
 //   α = (1−ρ)^{1.8},  β = (1−ρ)^{2.5}      (Gao's 2D Couette fit, 4.4–4.5); γ is not given: default 0.

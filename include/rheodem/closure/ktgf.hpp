@@ -1,6 +1,6 @@
 // rheodem/closure/ktgf.hpp — kinetic theory of granular flow: Lun et al. (1984) in the
 // Srivastava & Sundaresan (2003) / MFIX `GT_PDE_LUN` form, with the thesis' transcription errors
-// corrected (CLOSURES.md §3, §10 (b)–(d)). Compression-positive stress.
+// corrected (docs/physics.md, corrections (b)–(d)). Compression-positive stress.
 //
 //   p     = ρ_s ν (1 + 4 η ν g0) T                                             (4.16, isotropic part)
 //   μ     = 5 ρ_s d (π T)^{1/2} / 96                                           (4.18, (πT)² → (πT)^{1/2})

@@ -1,5 +1,5 @@
 // rheodem/closure/losert.hpp — Losert et al. (2000) density-dependent viscosity
-// (thesis 4.35–4.36; CLOSURES.md §8, §10 (j)):
+// (thesis 4.35–4.36; docs/physics.md, corrections (j)):
 //
 //   τ = η(ν) γ̇,   η = η0 (ν_max − ν)^{−1.75}
 //

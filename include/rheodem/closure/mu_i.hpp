@@ -1,5 +1,5 @@
 // rheodem/closure/mu_i.hpp — μ(I) rheology of Jop, Forterre & Pouliquen (2006)
-// (thesis 4.37–4.39 with 4.38 corrected; CLOSURES.md §8, §10 (f), (i)):
+// (thesis 4.37–4.39 with 4.38 corrected; docs/physics.md, corrections (f), (i)):
 //
 //   I = |γ̇| d / √(P/ρ_s)                       (the thesis prints √(P ρ_s): not a velocity)
 //   μ(I) = μ_s + (μ_2 − μ_s)/(I0/I + 1)          (4.39)

@@ -1,5 +1,5 @@
 // rheodem/closure/pte.hpp — pseudo-thermal energy (PTE) balance of a homogeneous flow
-// (thesis 4.23, 4.27; CLOSURES.md §4): the granular temperature that closes ktgf.hpp.
+// (thesis 4.23, 4.27; docs/physics.md, PTE): the granular temperature that closes ktgf.hpp.
 //
 // Homogeneous flow, no fluid phase: (3/2) ρ_s ν dT/dt = −σ^f:∇u − J_coll, and with the KTGF of
 // ktgf.hpp (compression-positive)
@@ -15,7 +15,8 @@
 // Strain-rate convention: `consistent` uses S:S (and D:D in 4.28) of D = ½(∇u + ∇uᵀ), as MFIX
 // and OpenFOAM do (γ̇²/2 in simple shear). `gdot_squared` replaces S_ijS_ij by |γ̇|² = 2 S:S
 // (γ̇² in simple shear): it doubles the production and is what reproduces the thesis' Table 4.1
-// "PTE solution" column through Eq. 4.28 (CLOSURES.md §4.3, §10 (e)). Use it only for that.
+// "PTE solution" column through Eq. 4.28 (docs/physics.md, Table 4.1 and corrections (e)). Use
+// it only for that.
 #pragma once
 
 #include <Eigen/Core>
@@ -103,7 +104,7 @@ inline balance make_balance(const flow_state& s, const options& o = {}) {
 }
 
 /// Algebraic granular temperature (4.28–4.32), MFIX `GT_ALGEBRAIC`; "S_ii" and "S_ijS_ij" there
-/// are tr D and D:D of the full D (CLOSURES.md §4.2, §10 (g)).
+/// are tr D and D:D of the full D (MFIX GT_ALGEBRAIC; docs/physics.md, corrections (g)).
 inline double algebraic_temperature(const flow_state& s, const options& o = {}) {
   closure::detail::require_material(s);
   if (!(s.e < 1.0)) throw domain_error("e", s.e, "< 1 for the algebraic temperature (K4 = 0 at e = 1)");
@@ -170,7 +171,7 @@ struct euler_options {
   double T0 = 0;            ///< start; ≤ 0 picks the algebraic temperature (as the thesis does)
   double dt = 0;            ///< time step; ≤ 0 picks dt_fraction / λ
   double dt_fraction = 0.5; ///< automatic step as a fraction of 1/λ (< 1: monotone)
-  double rel_tol = 1e-13;   ///< stop when |ΔT| < rel_tol · T (the rule CLOSURES.md §4.1 uses)
+  double rel_tol = 1e-13;   ///< stop when |ΔT| < rel_tol · T
   long max_steps = 10'000'000;
 };
 

@@ -1,5 +1,5 @@
 // rheodem/closure/radial_distribution.hpp — radial distribution function at contact g0(ν)
-// (CLOSURES.md §2). The thesis' Eq. 4.21 (Sinclair–Jackson form) is the default; the others are
+// (docs/physics.md). The thesis' Eq. 4.21 (Sinclair–Jackson form) is the default; the others are
 // selectable for comparison. Every variant diverges at its own packing limit and throws there.
 #pragma once
 

@@ -1,5 +1,5 @@
 // rheodem/closure/rop.hpp — refined order parameter (ROP) model, thesis 4.12–4.15 with the sign
-// of A corrected (CLOSURES.md §5, §10 (a)): the linear objective split of the total stress into
+// of A corrected (docs/physics.md, corrections (a)): the linear objective split of the total stress into
 // fluidlike and solidlike parts, and its closed-form inverses.
 //
 //   σ0 = tr σ / 3,  b = σ/σ0 − I,   σ^f = σ0 (α I + β b) = β σ + (α − β) σ0 I,   σ^s = σ − σ^f

@@ -1,5 +1,5 @@
 // rheodem/closure/rop_compositions.hpp — the ROP model closed by a model for one of its parts
-// (thesis §4.5.1; SPEC §6.1): the total stress from the ROP inverse (rop.hpp) of
+// (thesis §4.5.1, Fig. 4.6): the total stress from the ROP inverse (rop.hpp) of
 //   ROP-KT : σ^f from the KTGF (ktgf.hpp) at the state's T, or at the PTE steady T;
 //   ROP-FSM: σ^s from the FSM (fsm.hpp), reduced 4.33 form or full S&S form;
 //   ROP-DEM: σ^f or σ^s measured in DEM.
