@@ -76,7 +76,8 @@ void BM_pair_forces(benchmark::State& st) {
   contact::force_scratch scratch;
   for (auto _ : st) {
     for (std::size_t i = 0; i < s.parts.size(); ++i) s.parts.force[i] = s.parts.torque[i] = {};
-    const double mo = contact::pair_forces<false, Law>(s.parts, s.nlist, s.records, s.samples, s.contact, s.box, s.dt, scratch);
+    const double mo = contact::pair_forces<false, true, false, Law>(s.parts, s.nlist, s.records, s.samples, s.contact, s.box, s.dt, {},
+                                                                  s.parts.force.data(), s.parts.torque.data(), scratch);
     benchmark::DoNotOptimize(mo);
   }
   set_counters(st, s);
@@ -112,7 +113,8 @@ void BM_pair_forces_order(benchmark::State& st) {
   contact::force_scratch scratch;
   for (auto _ : st) {
     for (std::size_t i = 0; i < s.parts.size(); ++i) s.parts.force[i] = s.parts.torque[i] = {};
-    const double mo = contact::pair_forces<false, frictional>(s.parts, s.nlist, s.records, s.samples, s.contact, s.box, s.dt, scratch);
+    const double mo = contact::pair_forces<false, true, false, frictional>(s.parts, s.nlist, s.records, s.samples, s.contact, s.box, s.dt, {},
+                                                                         s.parts.force.data(), s.parts.torque.data(), scratch);
     benchmark::DoNotOptimize(mo);
   }
   set_counters(st, s);

@@ -203,7 +203,7 @@ void write_files(Run& r, const options& o) {
     io::write_time_series_csv(f, r.averages);
   }
   if (!o.vtk_file.empty() || !o.dump_file.empty()) {
-    r.sim.template compute_forces<true>();  // current samples for the enduring fractions
+    r.sim.refresh_samples();  // current samples for the enduring fractions (the state is untouched)
     r.sampler(r.sim);
     const auto& fr = r.sampler.enduring_fraction();
     if (!o.vtk_file.empty()) {

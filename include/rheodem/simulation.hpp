@@ -1,6 +1,6 @@
 // rheodem/simulation.hpp — the composed system: simulation<Law, Boundary, Integrator, Features>.
 //
-// A thin bundle of policies (STYLE.md: no god class). Everything a scene does not use is absent
+// A thin bundle of policies, not a god class. Everything a scene does not use is absent
 // at compile time: walls (Features::walls == 0), gravity, external damping (A.7), contact-age
 // tracking for the order parameter, per-contact sampling (only on steps that an observer asks for).
 //
@@ -39,6 +39,13 @@ struct features {
 };
 
 namespace detail {
+/// Whether an integrator's force evaluation sees other velocities than its drift (then it
+/// provides step_velocity() and step_omega(), which the contacts' history follows).
+template <class Integrator>
+constexpr bool separate_step_velocity() {
+  if constexpr (requires { Integrator::separate_step_velocity; }) return Integrator::separate_step_velocity;
+  else return false;
+}
 template <bool On> struct gravity_field { static constexpr bool enabled = false; };
 template <> struct gravity_field<true> { static constexpr bool enabled = true; vec3 g{0, 0, -1}; };
 template <bool On> struct damping_coefficient { static constexpr bool enabled = false; };
@@ -74,7 +81,7 @@ public:
   double time = 0;
   std::uint64_t step = 0;
   double max_overlap = 0;      // largest δ/d of the last step
-  // Blow-up guard: δ/d beyond this stops the run (SPEC §8). Not 0.1: dense frictional shear at
+  // Blow-up guard: δ/d beyond this stops the run. Not 0.1: dense frictional shear at
   // k* = 1e5 (ν = 0.62, μ = 0.5) legitimately reaches max δ/d ≈ 0.09 (measured).
   double overlap_limit = 0.25;
   int guard_every = 100;       // steps between the full non-finite-value scans (check_finite)
@@ -84,7 +91,9 @@ public:
   double displacement_limit = 0.5;
   bool force_dt = false;       // accept a dt above the integrator's stability bound
 
-  /// Validate, wrap, sort, build the neighbour list and compute the initial forces.
+  /// Validate, wrap, sort, build the neighbour list and evaluate the initial forces. The
+  /// evaluation is evaluate-only: contacts present at t = 0 start with zero history and age, and
+  /// their first step advances both by dt (as LAMMPS' setup does).
   void initialize() {
     validate();
     rebuild();
@@ -103,7 +112,7 @@ public:
     time += dt;
     ++step;  // before the forces: a guard firing inside compute_forces names the step it is in
     if (nlist.needs_rebuild(parts, box, time)) rebuild();
-    compute_forces<Sample>();
+    evaluate<Sample, true>(parts.force.data(), parts.torque.data(), wall_force, true);
     integrator.post_force(parts, box, dt);
     check_step();
     if (guard_every > 0 && step % static_cast<std::uint64_t>(guard_every) == 0) check_finite();
@@ -190,25 +199,57 @@ public:
   bool initialized() const noexcept { return initialized_; }
   void mark_initialized() noexcept { initialized_ = true; }
 
-  /// Forces and torques at the current state (also called by initialize()).
-  template <bool Sample>
+  /// Forces, torques and wall forces of the current state (and, with Sample, the per-contact
+  /// samples), evaluate-only: no contact's history, age, stuck flag or record changes, so calling
+  /// it any number of times gives the same state (initialize() uses it; call it after changing
+  /// positions or velocities by hand). It does replace parts.force/torque by the forces of the
+  /// current velocities (velocity Verlet's step used the half-step ones); to measure between
+  /// steps without touching anything, use refresh_samples().
+  template <bool Sample = false>
   void compute_forces() {
+    evaluate<Sample, false>(parts.force.data(), parts.torque.data(), wall_force, true);
+  }
+
+  /// Fill the per-contact samples (sim.samples, sim.wall_samples) for the current state and
+  /// change nothing else: forces, torques, wall forces, contact records and diagnostics stay as
+  /// the last step left them, so a run continues bit for bit. The measurements' way to sample
+  /// outside the run loop (e.g. before writing a snapshot).
+  void refresh_samples() {
+    probe_force_.assign(parts.size(), vec3{});
+    probe_torque_.assign(parts.size(), vec3{});
+    std::array<vec3, n_walls> wf{};
+    evaluate<true, false>(probe_force_.data(), probe_torque_.data(), wf, false);
+  }
+
+private:
+  /// The force evaluation: Commit = true is a time step's (the contacts' history advances with the
+  /// integrator's step velocities, ages by dt), false is evaluate-only. Forces go to F, T and wf;
+  /// `diagnostics` updates max_overlap and applies the overlap guard.
+  template <bool Sample, bool Commit>
+  void evaluate(vec3* F, vec3* T, std::array<vec3, n_walls>& wf, bool diagnostics) {
+    constexpr bool separate = Commit && detail::separate_step_velocity<Integrator>();
+    contact::step_motion motion{};
+    if constexpr (separate) motion = {integrator.step_velocity(), integrator.step_omega()};
     const std::size_t n = parts.size();
     for (std::size_t i = 0; i < n; ++i) {
-      parts.force[i] = {};
-      parts.torque[i] = {};
+      F[i] = {};
+      T[i] = {};
     }
-    max_overlap = contact::pair_forces<Sample, Law>(parts, nlist, records, samples, contact, box, dt, scratch_);
+    double mo = contact::pair_forces<Sample, Commit, separate, Law>(parts, nlist, records, samples, contact, box, dt,
+                                                                    motion, F, T, scratch_);
     if constexpr (n_walls > 0) {
-      const double mw = contact::wall_forces<Sample, Law>(parts, walls, wall_records, wall_samples, box, wall_force, dt);
-      max_overlap = std::max(max_overlap, mw);
+      const double mw = contact::wall_forces<Sample, Commit, separate, Law>(parts, walls, wall_records, wall_samples, box,
+                                                                            wf, dt, motion, F, T);
+      mo = std::max(mo, mw);
     }
     if constexpr (Features::gravity || Features::external_damping) {
       for (std::size_t i = 0; i < n; ++i) {
-        if constexpr (Features::gravity) parts.force[i] += parts.mass[i] * gravity.g;
-        if constexpr (Features::external_damping) parts.force[i] -= damping.b * parts.velocity[i];
+        if constexpr (Features::gravity) F[i] += parts.mass[i] * gravity.g;
+        if constexpr (Features::external_damping) F[i] -= damping.b * parts.velocity[i];
       }
     }
+    if (!diagnostics) return;
+    max_overlap = mo;
     if (max_overlap > overlap_limit) {
       std::ostringstream os;
       os << "overlap blow-up at step " << step << " (t = " << time << "): max delta/d = " << max_overlap
@@ -218,6 +259,7 @@ public:
     }
   }
 
+public:
   /// Throw instability_error naming the step, particle(s) and quantity if anything is non-finite.
   /// Quantities are scanned in causal order (position, velocity, angular velocity, force, torque):
   /// a NaN spreads from a particle's position to its neighbours' forces and velocities within a
@@ -288,7 +330,7 @@ private:
   }
 
   void sort_spatially() {
-    // Counting sort by cell: neighbours end up close in memory (SPEC §3 "spatial sorting").
+    // Counting sort by cell: neighbours end up close in memory.
     nlist.bin(parts, box);
     const auto& g = nlist.grid;
     std::vector<std::uint32_t> order(g.items.begin(), g.items.end());
@@ -301,6 +343,7 @@ private:
   }
 
   contact::force_scratch scratch_;
+  std::vector<vec3> probe_force_, probe_torque_;  // refresh_samples()' throw-away forces
   bool initialized_ = false;
 };
 

@@ -85,10 +85,13 @@ void check_lanes_equal_scalar() {
         g[l].vn = 3 * rng.normal(c++);
         vec3 vt{rng.normal(c++), rng.normal(c++), rng.normal(c++)};
         g[l].vt = vt - dot(vt, n) * n;
+        // the step's contact-point velocity differs from the damping's (leapfrog, Gear, shear)
+        const vec3 vs = vt + 0.1 * vec3{rng.normal(c++), rng.normal(c++), rng.normal(c++)};
+        g[l].vt_step = vs - dot(vs, n) * n;
         if constexpr (Law::has_tangential) {
           const double size = std::pow(10.0, -6 + 5 * rng.uniform(c++));
           h[l].ut = size * vec3{rng.normal(c++), rng.normal(c++), rng.normal(c++)};
-          if (batch == 0 && l == 0) h[l].ut = {}, g[l].vt = {};  // F_t = 0 exactly
+          if (batch == 0 && l == 0) h[l].ut = {}, g[l].vt = {}, g[l].vt_step = {};  // F_t = 0 exactly
         }
       }
       auto lane = [&](auto get) { return contact::lanes::gather<W>([&](int l) { return get(l); }); };
@@ -100,6 +103,8 @@ void check_lanes_equal_scalar() {
       gl.vn = lane([&](int l) { return g[l].vn; });
       gl.vt = {lane([&](int l) { return g[l].vt.x; }), lane([&](int l) { return g[l].vt.y; }),
                lane([&](int l) { return g[l].vt.z; })};
+      gl.vt_step = {lane([&](int l) { return g[l].vt_step.x; }), lane([&](int l) { return g[l].vt_step.y; }),
+                    lane([&](int l) { return g[l].vt_step.z; })};
       if constexpr (Law::has_tangential)
         utl = {lane([&](int l) { return h[l].ut.x; }), lane([&](int l) { return h[l].ut.y; }),
                lane([&](int l) { return h[l].ut.z; })};

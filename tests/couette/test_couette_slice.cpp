@@ -231,8 +231,9 @@ TEST_CASE("batch and continuous mode differ only in the v_z terms of the y-wall 
   // the floor (at rest in both modes): bit-identical
   CHECK(batch.wall_force[cs::floor_wall] == cont.wall_force[cs::floor_wall]);
   // y-walls: the normal forces are bit-identical; a contact stuck in both modes has its friction
-  // shifted by exactly the v_z terms of (A.4)/(A.6): ΔF_t = (k_t dt + γ_t m) v_z ẑ (the relative
-  // velocity changes by −v_z ẑ); a sliding contact stays on the Coulomb cone.
+  // shifted by exactly the v_z term of (A.6): ΔF_t = γ_t m v_z ẑ (the relative velocity changes by
+  // −v_z ẑ; compute_forces() is evaluate-only, so the history, which would add k_t dt v_z on a
+  // time step, is the same stored one in both); a sliding contact stays on the Coulomb cone.
   const auto& wp = batch.walls[cs::fixed_wall].params;
   int stuck = 0, sliding = 0;
   for (std::size_t i = 0; i < batch.parts.size(); ++i)
@@ -241,10 +242,13 @@ TEST_CASE("batch and continuous mode differ only in the v_z terms of the y-wall 
       const auto& sc = cont.wall_samples[i][w];
       REQUIRE(sb.fn == sc.fn);
       if (norm2(sb.fn) == 0) continue;
-      const bool both_stuck = batch.wall_records[i][w].stuck && cont.wall_records[i][w].stuck;
+      // stuck in this evaluation: inside the Coulomb cone (a truncated force lies on it); the
+      // records' stuck flags are those of the last time step, not of an evaluate-only call
+      const double mu_w = batch.walls[w].params.mu;
+      const bool both_stuck = norm(sb.ft) < mu_w * norm(sb.fn) * (1 - 1e-12) && norm(sc.ft) < mu_w * norm(sc.fn) * (1 - 1e-12);
       if (both_stuck) {
         ++stuck;
-        const vec3 expected = (wp.kt * batch.dt + wp.gamma_t * batch.parts.mass[i]) * vz * vec3{0, 0, 1};
+        const vec3 expected = (wp.gamma_t * batch.parts.mass[i]) * vz * vec3{0, 0, 1};
         const vec3 d = sc.ft - sb.ft;
         CHECK(norm(d - expected) <= 1e-9 * norm(expected));
       } else {

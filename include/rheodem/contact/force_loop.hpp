@@ -1,8 +1,17 @@
-// rheodem/contact/force_loop.hpp — the one templated force loop (STYLE.md): neighbour iteration,
-// images, relative velocities, Newton's third law, history bookkeeping and (on sampling steps
-// only) the per-contact record needed by the stress measurements. Everything a law does not need
+// rheodem/contact/force_loop.hpp — the one templated force loop: neighbour iteration, images,
+// relative velocities, Newton's third law, history bookkeeping and (on sampling steps only) the
+// per-contact record needed by the stress measurements. Everything a law does not need
 // is compiled out: no history array for frictionless laws without OP tracking, no torque for
 // frictionless laws, no sample buffer writes unless `Sample`.
+//
+// Two kinds of evaluation (the template bool Commit):
+//  * a time step's (Commit = true): each touching contact's tangential history advances by
+//    dt × its contact-point velocity over the step, its age by dt, its stuck flag is set, and the
+//    record of a contact that has ended is cleared;
+//  * evaluate-only (Commit = false; initialisation and re-sampling): the forces of the current
+//    state with the stored history, and no contact record is written — so any number of such
+//    evaluations leave the state as it was (LAMMPS' setup evaluation does not advance the
+//    history either).
 //
 // Threads: each thread accumulates over a static block of i, thread 0 into the particle arrays,
 // the others into their own force/torque buffers, which are then added in thread order: a run is
@@ -40,6 +49,14 @@ struct contact_sample {
   vec3 r;
   vec3 fn;
   vec3 ft;
+};
+
+/// The velocities of the step's drift, where they differ from the velocities the force sees
+/// (Integrator::separate_step_velocity: leapfrog's half-step velocities, Gear's predictor chord):
+/// the contacts' tangential history advances with these. Null: the particles' own velocity and ω.
+struct step_motion {
+  const vec3* velocity = nullptr;
+  const vec3* omega = nullptr;
 };
 
 /// Per-thread scratch reused between steps (no allocation per step once sized). Thread 0 adds
@@ -100,13 +117,15 @@ concept has_lanes = requires(const typename Law::params& prm, const lanes::geome
 /// contraction differs between the two.
 /// Always inlined into the copy of the loop that calls it (one per instruction set, below), so
 /// its lane code is compiled for that copy's target.
-template <int W, bool Sample, class Law, class Boundary, class Record>
+template <int W, bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
                                           std::vector<contact_sample>& samples, const typename Law::params& prm,
-                                          const Boundary& box, double dt, const vec3* shift, std::size_t i_begin,
-                                          std::size_t i_end, vec3* F, vec3* T) {
+                                          const Boundary& box, double dt, step_motion step, const vec3* shift,
+                                          std::size_t i_begin, std::size_t i_end, vec3* F, vec3* T) {
   constexpr bool keep_records = Record::stores;
+  constexpr bool write_records = keep_records && Commit;
   constexpr bool tangential = Law::has_tangential;
+  const double dt_history = Commit ? dt : 0.0;  // evaluate-only: the stored history as it is
   using real = lanes::basic_real<W>;
   using lvec = lanes::basic_vec<W>;
   // 256 pairs: the chunk (≈ 40 kB with its results) stays in L1; flushed at a particle boundary
@@ -129,7 +148,15 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
   const double* const mass = p.mass.data();
   const std::uint32_t* const partner = nl.partner.data();
   const pair_image* const image = nl.image.data();
+  [[maybe_unused]] const vec3* const vs = step.velocity;
+  [[maybe_unused]] const vec3* const ws = step.omega;
   real ov_max(0.0);
+  // The boundary's relative streaming velocity of W separations (its scalar form, lane by lane).
+  [[maybe_unused]] auto streaming = [&](const lvec& r) __attribute__((always_inline)) {
+    auto at = [&](int l) { return box.relative_streaming_velocity(vec3{r.x[l], r.y[l], r.z[l]}); };
+    return lvec{lanes::gather<W>([&](int l) { return at(l).x; }), lanes::gather<W>([&](int l) { return at(l).y; }),
+                lanes::gather<W>([&](int l) { return at(l).z; })};
+  };
 
   // Passes B and C over the pos pairs of the chunk. pos is passed by value (and the chunk reset by
   // the caller) so that pass A keeps it in a register: a captured counter would be stored and
@@ -183,6 +210,30 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
                       lanes::gather<W>([&](int l) { return w[jb[l]].y; }),
                       lanes::gather<W>([&](int l) { return w[jb[l]].z; })};
         g.vt = vij - g.vn * g.n - lanes::cross(ai * wi + aj * wj, g.n);
+        if constexpr (SeparateStep) {
+          // The drift velocities (and, under shear, the streaming of the mid-step separation).
+          lvec cs{lanes::gather<W>([&](int l) { return vs[ib[l]].x - vs[jb[l]].x; }),
+                  lanes::gather<W>([&](int l) { return vs[ib[l]].y - vs[jb[l]].y; }),
+                  lanes::gather<W>([&](int l) { return vs[ib[l]].z - vs[jb[l]].z; })};
+          if constexpr (Boundary::sheared) cs = cs + streaming(r - (0.5 * dt) * cs);
+          const lvec wsi{lanes::gather<W>([&](int l) { return ws[ib[l]].x; }),
+                         lanes::gather<W>([&](int l) { return ws[ib[l]].y; }),
+                         lanes::gather<W>([&](int l) { return ws[ib[l]].z; })};
+          const lvec wsj{lanes::gather<W>([&](int l) { return ws[jb[l]].x; }),
+                         lanes::gather<W>([&](int l) { return ws[jb[l]].y; }),
+                         lanes::gather<W>([&](int l) { return ws[jb[l]].z; })};
+          g.vt_step = cs - lanes::dot(cs, g.n) * g.n - lanes::cross(ai * wsi + aj * wsj, g.n);
+        } else if constexpr (Boundary::sheared) {
+          // The drift velocities are the ones above; only the streaming part changes: it is that
+          // of the mid-step separation r − dt/2 (c_i − c_j).
+          const lvec half_c{lanes::gather<W>([&](int l) { return 0.5 * dt * (v[ib[l]].x - v[jb[l]].x); }),
+                            lanes::gather<W>([&](int l) { return 0.5 * dt * (v[ib[l]].y - v[jb[l]].y); }),
+                            lanes::gather<W>([&](int l) { return 0.5 * dt * (v[ib[l]].z - v[jb[l]].z); })};
+          const lvec dv = streaming(half_c);
+          g.vt_step = g.vt - (dv - lanes::dot(dv, g.n) * g.n);
+        } else {
+          g.vt_step = g.vt;
+        }
         if constexpr (keep_records) {
           const std::uint32_t* const kb = c.k + b;
           ut = {lanes::gather<W>([&](int l) { return records[kb[l]].history().ut.x; }),
@@ -190,7 +241,7 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
                 lanes::gather<W>([&](int l) { return records[kb[l]].history().ut.z; })};
         }
       }
-      const lanes::basic_force_pair<W> fp = Law::evaluate(prm, g, ut, dt);
+      const lanes::basic_force_pair<W> fp = Law::evaluate(prm, g, ut, dt_history);
       const lvec f = fp.fn + fp.ft;
       lanes::store(f.x, c.fx + b), lanes::store(f.y, c.fy + b), lanes::store(f.z, c.fz + b);
       if constexpr (Sample) {
@@ -205,7 +256,7 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
       }
       // The records of the live lanes, here rather than in pass C: their cache lines were just
       // read for the history.
-      if constexpr (keep_records) {
+      if constexpr (write_records) {
         const int live = std::min(W, pos - b);
         for (int l = 0; l < live; ++l) {
           auto& rec = records[c.k[b + l]];
@@ -266,7 +317,7 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
         // A record not touching is the default record: only a contact that has just ended needs
         // clearing. Written as one comparison of two flags, so the compiler emits one rarely
         // taken branch instead of a mispredicted one on the overlap test.
-        if constexpr (keep_records)
+        if constexpr (write_records)
           if (static_cast<int>(records[k].touching) > touching) records[k] = Record{};
         if constexpr (Sample) samples[k] = {};
         c.rx[pos] = pair.r.x, c.ry[pos] = pair.r.y, c.rz[pos] = pair.r.z, c.rsum[pos] = pair.rsum;
@@ -284,25 +335,27 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
 }
 
 /// The batched loop at the native lane width of the translation unit.
-template <bool Sample, class Law, class Boundary, class Record>
+template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 double batched_pairs_native(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
                             std::vector<contact_sample>& samples, const typename Law::params& prm,
-                            const Boundary& box, double dt, const vec3* shift, std::size_t i_begin,
-                            std::size_t i_end, vec3* F, vec3* T) {
-  return batched_pairs<lanes::width, Sample, Law>(p, nl, records, samples, prm, box, dt, shift, i_begin, i_end, F, T);
+                            const Boundary& box, double dt, step_motion step, const vec3* shift,
+                            std::size_t i_begin, std::size_t i_end, vec3* F, vec3* T) {
+  return batched_pairs<lanes::width, Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
+                                                                        shift, i_begin, i_end, F, T);
 }
 
 #if RHEODEM_LANES_DISPATCH
 /// The same loop compiled for AVX2, 4 lanes, in a translation unit built for the x86-64
 /// baseline: run where the CPU has AVX2 (lanes_kernel below). target("avx2") does not enable
 /// FMA, so this copy computes the same bits as the native one and the scalar loop.
-template <bool Sample, class Law, class Boundary, class Record>
+template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 [[gnu::target("avx2")]] double batched_pairs_avx2(particles& p, const neighbor::verlet_list& nl,
                                                   std::vector<Record>& records, std::vector<contact_sample>& samples,
                                                   const typename Law::params& prm, const Boundary& box, double dt,
-                                                  const vec3* shift, std::size_t i_begin, std::size_t i_end, vec3* F,
-                                                  vec3* T) {
-  return batched_pairs<4, Sample, Law>(p, nl, records, samples, prm, box, dt, shift, i_begin, i_end, F, T);
+                                                  step_motion step, const vec3* shift, std::size_t i_begin,
+                                                  std::size_t i_end, vec3* F, vec3* T) {
+  return batched_pairs<4, Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step, shift,
+                                                             i_begin, i_end, F, T);
 }
 #endif
 #endif
@@ -346,14 +399,22 @@ struct scalar_path : Law {
   }
 };
 
-/// Particle–particle forces, added to p.force / p.torque. Returns the largest δ/d seen.
-template <bool Sample, class Law, class Boundary, class Record>
+/// Particle–particle forces, added to force_out / torque_out (arrays of p.size()). Commit: a time
+/// step's evaluation, or evaluate-only (see the header comment). SeparateStep: the history
+/// advances with step.velocity/omega (the drift velocities) rather than p.velocity/omega.
+/// Returns the largest δ/d seen.
+template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
                    std::vector<contact_sample>& samples, const typename Law::params& prm,
-                   const Boundary& box, double dt, force_scratch& scratch) {
+                   const Boundary& box, double dt, step_motion step, vec3* force_out, vec3* torque_out,
+                   force_scratch& scratch) {
   using loop_detail::branch;
   using loop_detail::listed_pair;
   constexpr bool keep_records = Record::stores;
+  constexpr bool write_records = keep_records && Commit;
+  const double dt_history = Commit ? dt : 0.0;  // evaluate-only: the stored history as it is
+  [[maybe_unused]] const vec3* const vs = step.velocity;
+  [[maybe_unused]] const vec3* const ws = step.omega;
   const std::size_t n = p.size();
   const int nt = std::min<int>(parallel::max_threads(), static_cast<int>(std::max<std::size_t>(n / 256, 1)));
   if (nt > 1) scratch.size_for(nt, n);
@@ -390,7 +451,7 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
         if (!pair.touching()) {
           // A record not touching is the default record (scatter and this reset keep it so):
           // only a contact that has just ended needs clearing.
-          if constexpr (keep_records)
+          if constexpr (write_records)
             if (records[k].touching) records[k] = Record{};
           if constexpr (Sample) samples[k] = {};
           continue;
@@ -404,15 +465,27 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
         g.meff = mi * mj / (mi + mj);
         const vec3 vij = vi - v[j] + box.relative_streaming_velocity(r);
         g.vn = dot(vij, g.n);
-        if constexpr (Law::has_tangential)
+        if constexpr (Law::has_tangential) {
           g.vt = vij - g.vn * g.n - cross(ai * wi + radius[j] * w[j], g.n);
+          if constexpr (SeparateStep) {
+            vec3 cs = vs[i] - vs[j];
+            if constexpr (Boundary::sheared) cs += box.relative_streaming_velocity(r - (0.5 * dt) * cs);
+            g.vt_step = cs - dot(cs, g.n) * g.n - cross(ai * ws[i] + radius[j] * ws[j], g.n);
+          } else if constexpr (Boundary::sheared) {
+            const vec3 dv = box.relative_streaming_velocity((0.5 * dt) * (vi - v[j]));
+            g.vt_step = g.vt - (dv - dot(dv, g.n) * g.n);
+          } else {
+            g.vt_step = g.vt;
+          }
+        }
         typename Law::history scratch_history{};
         auto& h = [&]() -> typename Law::history& {
-          if constexpr (keep_records) return records[k].history();
+          if constexpr (write_records) return records[k].history();
+          else if constexpr (keep_records) return scratch_history = records[k].history();
           else return scratch_history;
         }();
-        const force_pair fp = Law::evaluate(prm, g, h, dt);
-        if constexpr (keep_records) {
+        const force_pair fp = Law::evaluate(prm, g, h, dt_history);
+        if constexpr (write_records) {
           records[k].touching = true;
           if constexpr (Record::tracked) {
             records[k].age += dt;
@@ -443,22 +516,24 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
     if constexpr (loop_detail::has_lanes<Law>) {
 #if RHEODEM_LANES_DISPATCH
       if (kernel == lanes_kernel::avx2)
-        return loop_detail::batched_pairs_avx2<Sample, Law>(p, nl, records, samples, prm, box, dt, shift.data(), b, e, F, T);
+        return loop_detail::batched_pairs_avx2<Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt,
+                                                                                 step, shift.data(), b, e, F, T);
 #endif
-      return loop_detail::batched_pairs_native<Sample, Law>(p, nl, records, samples, prm, box, dt, shift.data(), b, e, F, T);
+      return loop_detail::batched_pairs_native<Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt,
+                                                                                 step, shift.data(), b, e, F, T);
     } else
 #endif
       return body(b, e, F, T);
   };
   if (nt == 1) {
-    max_ov = run(0, n, p.force.data(), p.torque.data());
+    max_ov = run(0, n, force_out, torque_out);
   } else {
 #pragma omp parallel num_threads(nt)
     {
       const int t = parallel::thread_id();
       const std::size_t b = n * t / nt, e = n * (t + 1) / nt;
-      vec3* F = p.force.data();
-      vec3* T = p.torque.data();
+      vec3* F = force_out;
+      vec3* T = torque_out;
       if (t > 0) {
         F = scratch.force[t].data(), T = scratch.torque[t].data();
         std::fill_n(F, n, vec3{});
@@ -470,22 +545,26 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
 #pragma omp parallel for schedule(static) num_threads(nt)
     for (std::size_t i = 0; i < n; ++i)
       for (int t = 1; t < nt; ++t) {
-        p.force[i] += scratch.force[t][i];
-        p.torque[i] += scratch.torque[t][i];
+        force_out[i] += scratch.force[t][i];
+        torque_out[i] += scratch.torque[t][i];
       }
     for (int t = 0; t < nt; ++t) max_ov = std::max(max_ov, scratch.max_overlap[t]);
   }
   return max_ov;
 }
 
-/// Particle–wall forces for NW walls, added to p.force / p.torque; the force the particles exert
-/// on each wall is returned in wall_force. Returns the largest δ/(2a) seen.
-template <bool Sample, class Law, class Boundary, class Record, std::size_t NW>
+/// Particle–wall forces for NW walls, added to force_out / torque_out; the force the particles
+/// exert on each wall is returned in wall_force. Commit and SeparateStep as for pair_forces.
+/// Returns the largest δ/(2a) seen.
+template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record, std::size_t NW>
 double wall_forces(particles& p, const std::array<boundary::plane_wall, NW>& walls,
                    std::vector<std::array<Record, NW>>& records,
                    std::vector<std::array<contact_sample, NW>>& samples, const Boundary& box,
-                   std::array<vec3, NW>& wall_force, double dt) {
+                   std::array<vec3, NW>& wall_force, double dt, step_motion step, vec3* force_out,
+                   vec3* torque_out) {
   constexpr bool keep_records = Record::stores;
+  constexpr bool write_records = keep_records && Commit;
+  const double dt_history = Commit ? dt : 0.0;
   const std::size_t n = p.size();
   const int nt = std::min<int>(parallel::max_threads(), static_cast<int>(std::max<std::size_t>(n / 256, 1)));
   // Per-thread partial wall forces over static blocks, summed in thread order (reproducible).
@@ -504,7 +583,7 @@ double wall_forces(particles& p, const std::array<boundary::plane_wall, NW>& wal
         const auto& wall = walls[w];
         const double delta = ai - wall.gap(p.position[i]);
         if (delta <= 0) {
-          if constexpr (keep_records) records[i][w] = Record{};
+          if constexpr (write_records) records[i][w] = Record{};
           if constexpr (Sample) samples[i][w] = {};
           continue;
         }
@@ -517,14 +596,29 @@ double wall_forces(particles& p, const std::array<boundary::plane_wall, NW>& wal
         if constexpr (Boundary::sheared) vi += box.streaming_velocity(p.position[i].y);
         const vec3 vij = vi - wall.velocity;
         g.vn = dot(vij, g.n);
-        if constexpr (Law::has_tangential) g.vt = vij - g.vn * g.n - cross(ai * p.omega[i], g.n);
+        if constexpr (Law::has_tangential) {
+          g.vt = vij - g.vn * g.n - cross(ai * p.omega[i], g.n);
+          if constexpr (SeparateStep) {
+            // the drift velocity; under shear the streaming velocity at the mid-step height
+            vec3 cs = step.velocity[i];
+            if constexpr (Boundary::sheared) cs += box.streaming_velocity(p.position[i].y - 0.5 * dt * cs.y);
+            cs -= wall.velocity;
+            g.vt_step = cs - dot(cs, g.n) * g.n - cross(ai * step.omega[i], g.n);
+          } else if constexpr (Boundary::sheared) {
+            const vec3 dv = box.relative_streaming_velocity((0.5 * dt) * p.velocity[i]);
+            g.vt_step = g.vt - (dv - dot(dv, g.n) * g.n);
+          } else {
+            g.vt_step = g.vt;
+          }
+        }
         typename Law::history scratch_history{};
         auto& h = [&]() -> typename Law::history& {
-          if constexpr (keep_records) return records[i][w].history();
+          if constexpr (write_records) return records[i][w].history();
+          else if constexpr (keep_records) return scratch_history = records[i][w].history();
           else return scratch_history;
         }();
-        const force_pair fp = Law::evaluate(wall.params, g, h, dt);
-        if constexpr (keep_records) {
+        const force_pair fp = Law::evaluate(wall.params, g, h, dt_history);
+        if constexpr (write_records) {
           records[i][w].touching = true;
           if constexpr (Record::tracked) {
             records[i][w].age += dt;
@@ -532,8 +626,8 @@ double wall_forces(particles& p, const std::array<boundary::plane_wall, NW>& wal
           }
         }
         const vec3 f = fp.fn + fp.ft;
-        p.force[i] += f;
-        if constexpr (Law::has_tangential) p.torque[i] -= Law::lever::arm(ai, 2 * delta) * cross(g.n, fp.ft);
+        force_out[i] += f;
+        if constexpr (Law::has_tangential) torque_out[i] -= Law::lever::arm(ai, 2 * delta) * cross(g.n, fp.ft);
         partial[t][w] -= f;
         // lever arm from the particle centre to the contact point, (a − δ) along −n
         if constexpr (Sample) samples[i][w] = {(ai - delta) * g.n, fp.fn, fp.ft};

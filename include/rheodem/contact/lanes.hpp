@@ -245,7 +245,7 @@ template <int W>
 struct basic_geometry {
   V<W> n;
   R<W> delta, d, meff, vn;
-  V<W> vt;
+  V<W> vt, vt_step;
 };
 /// force_pair for W contacts.
 template <int W>

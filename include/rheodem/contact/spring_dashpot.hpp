@@ -1,5 +1,5 @@
 // rheodem/contact/spring_dashpot.hpp — the soft-sphere contact laws of Appendix A
-// (Silbert et al. 2001), as small evaluator types (HOOMD-blue style, STYLE.md).
+// (Silbert et al. 2001), as small evaluator types (in the manner of HOOMD-blue's pair evaluators).
 //
 // This header is the annotated reference law. All forces are on particle i from j:
 //
@@ -7,10 +7,13 @@
 //   F_t = f(δ/d) ( −k_t u_t − γ_t m_eff v_t ),   |F_t| ≤ μ |F_n|              (A.6)
 //   du_t/dt = v_t − (u_t · v_ij) r_ij / r²        (u_t kept in the tangent plane)  (A.4)
 //
+// The increment of u_t over a step is dt · vt_step, the contact-point velocity over the step
+// (geometry.hpp), while the damping term uses vt, the velocity at the evaluation.
+//
 // with f = 1 (linear spring–dashpot) or f = sqrt(δ/d) (Hertzian). Units: k_n, k_t are force per
 // length [m/t0²], γ_n, γ_t are rates [1/t0] (they multiply m_eff), μ is dimensionless.
 //
-// Matching LAMMPS pair gran/hooke/history (the reference implementation, SPEC §3): u_t is
+// Matching LAMMPS pair gran/hooke/history (the reference implementation of this model): u_t is
 // advanced by v_t dt and then projected onto the current tangent plane (LAMMPS' discrete form of
 // A.4's rotation term); the Coulomb cap uses |F_n| including its damping part; when the cap is hit,
 // u_t is truncated so that k_t u_t + γ_t m_eff v_t lies exactly on the cone; the normal force is
@@ -62,7 +65,7 @@ struct contact_point_lever {
 /// Material/contact parameters of one kind of contact (particle–particle or particle–wall).
 struct spring_dashpot_params {
   double kn = 0;       // normal stiffness
-  double kt = 0;       // tangential stiffness (2/7 k_n by default, SPEC §3)
+  double kt = 0;       // tangential stiffness (2/7 k_n by default, Silbert et al. 2001)
   double gamma_n = 0;  // normal damping rate (A.5)
   double gamma_t = 0;  // tangential damping rate (A.6)
   double mu = 0;       // Coulomb friction coefficient
@@ -109,7 +112,7 @@ struct spring_dashpot {
     out.fn = fn_mag * g.n;
     if constexpr (Frictional) {
       // (A.4): advance, then project onto the current tangent plane.
-      h.ut += dt * g.vt;
+      h.ut += dt * g.vt_step;
       h.ut -= dot(h.ut, g.n) * g.n;
       vec3 ft = -f * (p.kt * h.ut + (p.gamma_t * g.meff) * g.vt);
       const double ft2 = norm2(ft);
@@ -144,7 +147,7 @@ struct spring_dashpot {
     lanes::basic_force_pair<W> out;
     out.fn = fn_mag * g.n;
     if constexpr (Frictional) {
-      ut = ut + dt * g.vt;
+      ut = ut + dt * g.vt_step;
       ut = ut - dot(ut, g.n) * g.n;
       const real neg_f = -f;
       const real gm = p.gamma_t * g.meff;

@@ -9,6 +9,13 @@
 // velocity, rebuilt from the stored peculiar velocity at the current position — which also makes
 // a Lees–Edwards wrap between predictor and corrector harmless.
 //
+// The forces see the predicted velocities (damping), but a contact's tangential history must
+// advance by the relative displacement over the step: the predictor's chord Δx = r1 + r2 + r3 + r4
+// from the corrected state (exact for the predicted polynomial) and the mean predicted spin
+// ω + w1/2 + w2/3 + w3/4, kept per particle as step_velocity()/step_omega() (peculiar under SLLOD:
+// Δx/dt minus the streaming velocity at the mid-step height). Advanced with the predicted
+// velocity instead, u_t ran half a step ahead (a spurious tangential dashpot k_t dt/(2 m_eff)).
+//
 // Corrector coefficients: {19/120, 3/4, 1, 1/2, 1/12} (second order, 5 values) and
 // {3/8, 1, 3/4, 1/6} (first order, 4 values). Local truncation error O(dt⁵) for smooth forces;
 // for contact forces with a kink at first touch the realised order is lower (see docs/performance.md).
@@ -24,6 +31,10 @@ class gear {
 public:
   static constexpr int order = 4;
   static constexpr const char* name = "gear";
+  /// The step's mean velocities (the chord of the predictor) differ from the predicted ones.
+  static constexpr bool separate_step_velocity = true;
+  const vec3* step_velocity() const noexcept { return step_v_.data(); }
+  const vec3* step_omega() const noexcept { return step_w_.data(); }
 
   void reset(const particles&, double) { r2_.clear(); }
 
@@ -31,17 +42,23 @@ public:
   void pre_force(particles& p, const Boundary& b, double dt) {
     const std::size_t n = p.n_owned();
     if (r2_.size() != n) initialise(p, dt);
+    step_v_.resize(n);
+    step_w_.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const vec3 r1 = dt * detail::lab_velocity(p, b, i);
       vec3& r2 = r2_[i]; vec3& r3 = r3_[i]; const vec3& r4 = r4_[i];
-      p.position[i] += r1 + r2 + r3 + r4;
+      const vec3 chord = r1 + r2 + r3 + r4;
+      p.position[i] += chord;
+      step_v_[i] = (1.0 / dt) * chord;
+      if constexpr (Boundary::sheared) step_v_[i] -= b.streaming_velocity(p.position[i].y - 0.5 * chord.y);
       const vec3 r1p = r1 + 2.0 * r2 + 3.0 * r3 + 4.0 * r4;
       r2 += 3.0 * r3 + 6.0 * r4;
       r3 += 4.0 * r4;
       p.velocity[i] = (1.0 / dt) * r1p;
       if constexpr (Boundary::sheared) p.velocity[i] -= b.streaming_velocity(p.position[i].y);
       vec3& w1 = w1_[i]; vec3& w2 = w2_[i]; const vec3& w3 = w3_[i];
+      step_w_[i] = p.omega[i] + 0.5 * w1 + (1.0 / 3.0) * w2 + 0.25 * w3;
       p.omega[i] += w1 + w2 + w3;
       w1 += 2.0 * w2 + 3.0 * w3;
       w2 += 3.0 * w3;
@@ -72,8 +89,12 @@ public:
     }
   }
 
+  /// The step arrays are permuted too: a rebuild (and its re-sort) falls between the predictor
+  /// and the force evaluation that reads them.
   void permute(const std::vector<std::uint32_t>& order) {
     for_each_array([&](auto& a) { detail::permute_array(a, order); });
+    detail::permute_array(step_v_, order);
+    detail::permute_array(step_w_, order);
   }
   template <class F> void for_each_array(F&& f) {
     f(r2_); f(r3_); f(r4_); f(w1_); f(w2_); f(w3_);
@@ -90,6 +111,7 @@ private:
     }
   }
   std::vector<vec3> r2_, r3_, r4_, w1_, w2_, w3_;
+  std::vector<vec3> step_v_, step_w_;  // recomputed by every predictor (not checkpointed)
 };
 
 }  // namespace rheodem::integrate

@@ -3,8 +3,14 @@
 // The positions are those of velocity Verlet; what differs is the velocity the forces see. The
 // dissipative forces at t_{n+1} need v(t_{n+1}), which leapfrog does not have: it is predicted as
 // v_{n+1/2} + dt/2 F_n/m (one step of extrapolation with the last acceleration), which keeps the
-// damping second order. After the step `particles::velocity` holds the full-step estimate
-// (v_{n+1/2} + v_{n+3/2})/2 for measurements; the true half-step velocities are the internal state.
+// damping second order. The tangential history, on the other hand, must advance by the relative
+// displacement over the step, i.e. with the drift velocities v_{n+1/2} and ω_{n+1/2}
+// (step_velocity()/step_omega(), which the force loop reads): advanced with the predicted
+// v(t_{n+1}) it would run half a step ahead of the true displacement — a spurious tangential
+// dashpot γ_t ≈ k_t dt/(2 m_eff), which cost 4.8 % of the tangential restitution of an elastic
+// stuck impact at dt = t_c/50 before this was fixed. After the step `particles::velocity` holds
+// the full-step estimate (v_{n+1/2} + v_{n+3/2})/2 for measurements; the true half-step velocities
+// are the internal state.
 #pragma once
 
 #include <vector>
@@ -17,6 +23,10 @@ class leapfrog {
 public:
   static constexpr int order = 2;
   static constexpr const char* name = "leapfrog";
+  /// The drift velocities differ from the (predicted) velocities the force sees.
+  static constexpr bool separate_step_velocity = true;
+  const vec3* step_velocity() const noexcept { return half_.data(); }
+  const vec3* step_omega() const noexcept { return spin_half_.data(); }
 
   /// Start from full-step velocities v_0 and forces F_0: v_{1/2} = v_0 + dt/2 F_0/m.
   void reset(const particles& p, double) {

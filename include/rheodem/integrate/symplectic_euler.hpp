@@ -11,6 +11,8 @@ namespace rheodem::integrate {
 struct symplectic_euler {
   static constexpr int order = 1;
   static constexpr const char* name = "symplectic_euler";
+  /// The drift used v_n, which is also what the force sees.
+  static constexpr bool separate_step_velocity = false;
 
   void reset(const particles&, double) {}
   template <class Boundary>

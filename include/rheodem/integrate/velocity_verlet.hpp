@@ -1,7 +1,10 @@
 // rheodem/integrate/velocity_verlet.hpp — velocity Verlet with rotation, as LAMMPS fix nve/sphere:
 // half kick (v and ω), drift, forces, half kick. Velocity-dependent forces (damping, the
 // tangential displacement increment) therefore see the half-step velocities, exactly as in LAMMPS.
-// Second order for conservative forces.
+// Those are also the velocities of the drift, so a contact's tangential history advances by the
+// relative displacement over the step (the force loop takes the streaming part of a sheared box
+// at the mid-step separation). Second order for conservative forces and for the tangential
+// spring; first order in the damping, which sees v(t + dt/2) instead of v(t + dt).
 #pragma once
 
 #include "rheodem/integrate/sllod.hpp"
@@ -11,6 +14,8 @@ namespace rheodem::integrate {
 struct velocity_verlet {
   static constexpr int order = 2;
   static constexpr const char* name = "velocity_verlet";
+  /// The velocities of the drift are the ones the force sees (particles::velocity/omega).
+  static constexpr bool separate_step_velocity = false;
 
   void reset(const particles&, double) {}
   template <class Boundary>

@@ -3,9 +3,10 @@
 // coordination number, order parameter and solid fraction, for the box and per slab.
 //
 // Precondition: the simulation's per-contact sample buffer is current, i.e. the last call was
-// sim.advance<true>() or sim.compute_forces<true>() (rheodem::run arranges this for observers
-// made with sample_every). Positions are unchanged between the force evaluation and the end of a
-// step, so the branch vectors in the samples are the current ones.
+// sim.advance<true>(), sim.refresh_samples() or sim.compute_forces<true>() (rheodem::run arranges
+// this for observers made with sample_every). The branch vectors in the samples are those of the
+// force evaluation: the current ones for the integrators that do not move positions after it
+// (velocity Verlet, leapfrog, symplectic Euler); Gear's corrector moves them by O(dt⁴) afterwards.
 //
 // Kinetic stress uses peculiar velocities v' = v − ū (SPEC §2):
 //  * mean_velocity::box  — ū is the mass-weighted mean of the stored velocities over the box.
@@ -82,7 +83,7 @@ public:
     const std::size_t n = p.size();
     if (sim.samples.size() != nl.size())
       throw configuration_error("measure::sampler: the contact samples do not match the neighbour list; "
-                                "sample after sim.advance<true>() or sim.compute_forces<true>()");
+                                "sample after sim.advance<true>() or sim.refresh_samples()");
     if (t_star_ <= 0) t_star_ = opt_.t_star > 0 ? opt_.t_star : default_t_star(sim);
     const slabs sl = slabs_of(box, opt_.axis, opt_.slabs);
     const std::size_t ns = sl.count;

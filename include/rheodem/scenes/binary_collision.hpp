@@ -1,11 +1,34 @@
-// rheodem/scenes/binary_collision.hpp — a head-on collision of two equal spheres, measured
-// precisely: restitution from the separation speed, and the contact time from the exact
-// free-flight instants of first touch and last touch (the gap is linear in time outside the
-// contact, so the crossing times are interpolated, not rounded to a step).
+// rheodem/scenes/binary_collision.hpp — a collision of two equal spheres, head-on or oblique,
+// measured precisely: the normal restitution from the normal relative velocity after and before,
+// the tangential restitution from the contact-point tangential velocity, and the contact time from
+// the exact free-flight instants of first and last touch (the distance between the centres is a
+// known function of time outside the contact, so the crossing times are interpolated, not rounded
+// to a step).
+//
+// Set-up: at first touch the line of centres is the x axis, the normal approach speed is vn and
+// the contact points slide past each other along y at vt (no initial spin). Conventions:
+//   restitution             e   = −(v_ij' · n') / (v_ij · n)   (n, n' the normals at first/last touch)
+//   tangential_restitution  β_t = −(v_t' · t̂') / |v_t|         (Walton 1993: +1 for an elastic
+//                                                               contact that stays stuck, whose
+//                                                               tangential velocity reverses;
+//                                                               −1 for a frictionless one)
+// with v_t the relative velocity of the contact points (A.3), t̂' the initial tangent direction
+// projected into the final tangent plane.
+//
+// Analytic tangential restitution for the linear law (Walton's two regimes): while a contact is
+// stuck, the contact points of two solid spheres form a tangential oscillator of mass
+// m_t = m_eff / (1 + 5/2) (each sphere's a²/I = 5/(2m)) and stiffness k_t, free because γ_t = 0
+// here, so β_t = −cos(ω_t t_c), ω_t = sqrt(k_t/m_t); with k_t = 2/7 k_n, ω_t = ω_n, and an elastic
+// stuck contact reverses exactly (β_t = 1). In gross sliding the tangential impulse is μ times the
+// normal one, so β_t = −1 + (7/2) μ (1 + e) vn/vt. Walton's estimate is the smaller of the two;
+// it neglects the rotation of the normal during the contact (O(δ/d)) and is exact only in the
+// two limits (the transition is a mix of both).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 #include "rheodem/boundary/periodic_box.hpp"
@@ -20,24 +43,42 @@ struct binary_collision_params {
   double e = 0.7;          // restitution: sets γ_n through (A.9)–(A.10) (Hertz: at speed vn)
   double dt_fraction = 50; // dt = t_c / N
   double vn = 1;           // relative normal approach speed
+  double vt = 0;           // relative tangential speed of the contact points at first touch
+  double mu = 0.5;         // friction coefficient (frictional laws)
   double d = 1, m = 1;     // diameter and mass of each sphere
 };
 
 struct binary_collision_result {
   double restitution = 0, restitution_analytic = 0;
   double contact_time = 0, contact_time_analytic = 0;
+  // NaN for a head-on collision (vt = 0); the analytic value only for the linear law
+  double tangential_restitution = std::numeric_limits<double>::quiet_NaN();
+  double tangential_restitution_analytic = std::numeric_limits<double>::quiet_NaN();
   double gamma_n = 0, dt = 0;
   std::uint64_t steps = 0;
 };
+
+/// Walton's estimate of β_t for the linear law (see the header comment): stuck, −cos(ω_t t_c),
+/// or gross sliding, −1 + (7/2) μ (1 + e) vn/vt, whichever is smaller (two equal solid spheres).
+inline double tangential_restitution_linear(double kn, double kt, double gamma_n, double meff, double mu, double e,
+                                            double vn, double vt) {
+  const double tc = contact::contact_time_linear(kn, gamma_n, meff);
+  const double mt = meff / 3.5;
+  const double stuck = -std::cos(std::sqrt(kt / mt) * tc);
+  const double sliding = -1.0 + 3.5 * mu * (1.0 + e) * vn / vt;
+  return std::min(stuck, sliding);
+}
 
 template <class Law, class Integrator>
 binary_collision_result binary_collision(const binary_collision_params& in) {
   rheodem::detail::require_positive("kn", in.kn);
   rheodem::detail::require_half_open("e", in.e, 0.0, 1.0);
   rheodem::detail::require_positive("vn", in.vn);
+  rheodem::detail::require_non_negative("vt", in.vt);
+  rheodem::detail::require_non_negative("mu", in.mu);
   rheodem::detail::require_closed("dt_fraction", in.dt_fraction, 2.0, 1e7);
   constexpr bool hertz = std::is_same_v<typename Law::shape, contact::hertz_shape>;
-  const double meff = 0.5 * in.m;
+  const double meff = 0.5 * in.m, a = 0.5 * in.d;
   binary_collision_result out;
   if constexpr (hertz) {
     out.gamma_n = contact::gamma_n_hertz_from_restitution(in.e, in.kn, in.d, meff, in.vn);
@@ -47,45 +88,62 @@ binary_collision_result binary_collision(const binary_collision_params& in) {
   } else {
     out.gamma_n = in.e == 1.0 ? 0.0 : contact::gamma_n_from_restitution(in.e, in.kn, meff);
     out.contact_time_analytic = contact::contact_time_linear(in.kn, out.gamma_n, meff);
+    if (in.vt > 0 && Law::has_tangential)
+      out.tangential_restitution_analytic = tangential_restitution_linear(
+          in.kn, contact::default_kt(in.kn), out.gamma_n, meff, in.mu, in.e, in.vn, in.vt);
   }
   out.restitution_analytic = in.e;
   out.dt = out.contact_time_analytic / in.dt_fraction;
 
   using box_t = boundary::orthogonal_box<false, false, false>;
   simulation<Law, box_t, Integrator, features<0, false, false, false>> s;
-  s.box = box_t({-4 * in.d, -2 * in.d, -2 * in.d}, {4 * in.d, 2 * in.d, 2 * in.d});
+  s.box = box_t({-4 * in.d, -4 * in.d, -2 * in.d}, {4 * in.d, 4 * in.d, 2 * in.d});
   s.contact.kn = in.kn;
   s.contact.kt = contact::default_kt(in.kn);
   s.contact.gamma_n = out.gamma_n;
+  s.contact.mu = in.mu;
   s.dt = out.dt;
-  // Start with a gap of a quarter diameter, travelling towards each other along x. The gap is
-  // placed so that first touch happens at a known instant between steps.
+  // Start with a gap of a quarter diameter along x, placed so that first touch happens at a
+  // known instant between steps, and offset along y so that the line of centres is the x axis
+  // at that instant.
   const double gap0 = 0.25 * in.d + 0.37 * out.dt * in.vn;
-  const double x0 = 0.5 * (in.d + gap0);
-  s.parts.add({-x0, 0, 0}, 0.5 * in.d, in.m, {+0.5 * in.vn, 0, 0});
-  s.parts.add({+x0, 0, 0}, 0.5 * in.d, in.m, {-0.5 * in.vn, 0, 0});
-  s.initialize();
   const double t_touch = gap0 / in.vn;
-  auto gap_and_speed = [&]() {
+  const double x0 = 0.5 * (in.d + gap0), y0 = 0.5 * in.vt * t_touch;
+  s.parts.add({-x0, -y0, 0}, a, in.m, {+0.5 * in.vn, +0.5 * in.vt, 0});
+  s.parts.add({+x0, +y0, 0}, a, in.m, {-0.5 * in.vn, -0.5 * in.vt, 0});
+  s.initialize();
+  // r = x_0 − x_1 (along the normal of sphere 0), v = v_0 − v_1
+  struct relative {
+    vec3 r, v, w;  // separation, velocity, a(ω_0 + ω_1)
+  };
+  auto rel = [&]() {
     const auto& p = s.parts;
-    const std::size_t a = p.id[0] == 0 ? 0 : 1, b = 1 - a;
-    const double gap = (p.position[b].x - p.position[a].x) - in.d;
-    return std::pair{gap, p.velocity[b].x - p.velocity[a].x};
+    const std::size_t i = p.id[0] == 0 ? 0 : 1, j = 1 - i;
+    return relative{p.position[i] - p.position[j], p.velocity[i] - p.velocity[j],
+                    p.radius[i] * p.omega[i] + p.radius[j] * p.omega[j]};
   };
   bool touched = false;
-  const std::uint64_t max_steps = static_cast<std::uint64_t>(50 * in.dt_fraction + 1e4);
+  // the free flight to first touch, then at most 50 contact times
+  const std::uint64_t max_steps = static_cast<std::uint64_t>(t_touch / out.dt + 50 * in.dt_fraction + 1e4);
   while (s.step < max_steps) {
     s.advance();
-    const auto [gap, vsep] = gap_and_speed();
-    if (gap < 0) touched = true;
-    if (touched && gap > 0) {
+    if (norm(rel().r) < in.d) touched = true;
+    if (touched && norm(rel().r) > in.d) {
       // one free step after separation: extrapolate the last-touch instant
       s.advance();
-      const auto [gap2, v2] = gap_and_speed();
-      out.restitution = v2 / in.vn;
-      out.contact_time = (s.time - gap2 / v2) - t_touch;
+      const relative q = rel();
+      const double dist = norm(q.r);
+      const vec3 n = (1.0 / dist) * q.r;
+      const double vn_after = dot(q.v, n);  // > 0: separating
+      out.restitution = vn_after / in.vn;
+      out.contact_time = (s.time - (dist - in.d) / vn_after) - t_touch;
+      if (in.vt > 0) {
+        const vec3 vt_after = q.v - vn_after * n - cross(q.w, n);
+        vec3 t = vec3{0, 1, 0} - n.y * n;
+        t *= 1.0 / norm(t);
+        out.tangential_restitution = -dot(vt_after, t) / in.vt;
+      }
       out.steps = s.step;
-      (void)vsep;
       return out;
     }
   }
