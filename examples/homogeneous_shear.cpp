@@ -76,7 +76,7 @@ struct shear_run {
     }
     measure::sampler_options so;
     so.slabs = o.slabs;
-    sampler = measure::sampler<sim_t>(so);
+    sampler = measure::sampler<sim_t>(so, sim);  // t* resolved now: reported even with nothing left to run
     const double strain_per_step = o.scene.gdot * sim.dt;
     warmup_steps = static_cast<std::uint64_t>(std::ceil(o.warmup / strain_per_step - 1e-9));
     production_steps = static_cast<std::uint64_t>(std::ceil(o.strain / strain_per_step - 1e-9));

@@ -57,6 +57,12 @@ PRESETS = {
 }
 
 
+
+def mean_defined(values):
+    """Mean of the entries that are defined (a profile bin without contacts has a null OP)."""
+    v = [x for x in values if x is not None]
+    return sum(v) / len(v) if v else float("nan")
+
 def example(name, build):
     path = os.path.join(build, "examples", name)
     if not os.path.exists(path):
@@ -348,7 +354,7 @@ def study_couette_op_nu(R, P):
         pr = r["profiles"]
         rows.append(dict(nu=nu, mu=0.5, mu_wall=0.5, e=0.7, kstar=1e5, box=L, n=r["n_particles"],
                          op=r["order_parameter"], op_err=r["order_parameter_err"],
-                         op_profile_mean=sum(pr["order_parameter"]) / len(pr["order_parameter"]),
+                         op_profile_mean=mean_defined(pr["order_parameter"]),
                          tau=r["wall_shear_stress"], tau_err=r["wall_shear_stress_err"],
                          sigma=r["wall_normal_stress"], sigma_err=r["wall_normal_stress_err"],
                          ratio=r["stress_ratio"], ratio_err=r["stress_ratio_err"],

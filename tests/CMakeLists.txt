@@ -23,15 +23,27 @@ foreach(dir ${test_dirs})
   endif()
 endforeach()
 
-# The CLI tests (test_reliability, test_cli) run the example programs.
+# The CLI tests (test_reliability, test_cli) run the example programs: a missing binary fails
+# them. Without the examples, test_cli is not registered and test_reliability leaves its CLI cases
+# out (RHEODEM_NO_EXAMPLES), so nothing passes by skipping silently.
 foreach(t test_reliability test_cli)
   if(TARGET ${t})
     target_compile_definitions(${t} PRIVATE RHEODEM_EXAMPLES_DIR="${CMAKE_BINARY_DIR}/examples")
     if(RHEODEM_BUILD_EXAMPLES)
       add_dependencies(${t} binary_collision homogeneous_shear couette_slice closure_table)
+    else()
+      target_compile_definitions(${t} PRIVATE RHEODEM_NO_EXAMPLES)
     endif()
   endif()
 endforeach()
+if(NOT RHEODEM_BUILD_EXAMPLES AND TEST cli)
+  set_tests_properties(cli PROPERTIES DISABLED TRUE)
+endif()
+# The thread-count test needs OpenMP: it fails where RHEODEM_USE_OPENMP is ON but the compiler
+# has none, and says it did not run where OpenMP was switched off on purpose.
+if(TARGET test_reliability AND NOT RHEODEM_USE_OPENMP)
+  target_compile_definitions(test_reliability PRIVATE RHEODEM_OPENMP_OFF)
+endif()
 
 # The reproduction's quick preset (issue 6): runs the example programs on small boxes and asserts
 # only robust trends (OP rises with ν and μ_p; ROP-KT within 15 % of DEM at ν = 0.45; batch-mode

@@ -151,14 +151,11 @@ public:
     }
   }
 
-  /// Time of a binary collision of two average particles (A.10; Hertz at unit impact speed).
+  /// Time of a binary collision of two particles like the first one (A.10; Hertz: at the impact
+  /// speed contact.reference_speed, the one its γ_n was set at).
   double collision_time() const {
     const double m = parts.size() ? parts.mass[0] : 1.0, a = parts.size() ? parts.radius[0] : 0.5;
-    const double meff = 0.5 * m;
-    if constexpr (std::is_same_v<typename Law::shape, contact::hertz_shape>)
-      return contact::hertz_collision(contact.kn, contact.gamma_n, 2 * a, meff, 1.0).contact_time;
-    else
-      return contact::contact_time_linear(contact.kn, contact.gamma_n, meff);
+    return Law::shape::collision_time(contact.kn, contact.gamma_n, 0.5 * m, 2 * a, contact.reference_speed);
   }
 
   /// Largest stable ω dt of the integrator on an undamped spring (von Neumann analysis of the
@@ -292,9 +289,7 @@ private:
     detail::require_positive("neighbour skin", nlist.skin);
     if (!force_dt) {
       const double m = parts.mass[0];
-      double kmax = contact.kn;
-      if constexpr (std::is_same_v<typename Law::shape, contact::hertz_shape>)
-        kmax = 1.5 * contact.kn * std::sqrt(overlap_limit);  // tangent stiffness at the overlap bound
+      const double kmax = Law::shape::max_stiffness(contact.kn, overlap_limit);  // at the overlap bound
       const double omega = std::sqrt(kmax / (0.5 * m));
       if (omega * dt > stability_limit()) {
         std::ostringstream os;

@@ -1,9 +1,12 @@
 // Lees–Edwards / SLLOD: a pair across the sheared boundary behaves exactly like the same pair in
-// the bulk (for offsets including a wrap past L_x), and a dilute elastic gas develops and keeps
-// the linear velocity profile with zero total peculiar momentum.
+// the bulk (for offsets including a wrap past L_x and the fold at ±L_x/2, with and without a
+// rebuild every step, under every integrator), and is sheared the right way; the SLLOD term keeps
+// a free particle's lab velocity and heats an ideal gas at −γ̇ Σ m c_x c_y; a dilute elastic gas
+// develops and keeps the linear velocity profile with zero total peculiar momentum.
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "rheodem/boundary/lees_edwards.hpp"
@@ -13,6 +16,7 @@
 #include "rheodem/neighbor/brute_force.hpp"
 #include "rheodem/integrate/gear.hpp"
 #include "rheodem/integrate/leapfrog.hpp"
+#include "rheodem/integrate/symplectic_euler.hpp"
 #include "rheodem/integrate/velocity_verlet.hpp"
 #include "rheodem/scenes/homogeneous_shear.hpp"
 #include "rheodem/simulation.hpp"
@@ -23,22 +27,32 @@ namespace {
 
 struct pair_state {
   vec3 f, torque, ut;
+  double age;
+};
+
+struct pair_options {
+  double mu = 0.5;
+  double dt_fraction = 50;
+  bool rebuild_every_step = false;
+  double gdot = 1.0;
 };
 
 /// Two touching spheres with relative position r and relative peculiar velocity dc, placed with
 /// the lower one at height y0 (the pair crosses the y-boundary when y0 + r.y > L_y), in a box whose
-/// Lees–Edwards offset starts at offset0. Returns the force on the upper particle, its torque and
-/// the tangential history after `steps` steps.
+/// Lees–Edwards offset starts at offset0. Returns the force on the upper particle (id 1), its
+/// torque, and its tangential history and age after `steps` steps (u_t of the upper particle
+/// relative to the lower: the history table stores it as seen from the smaller id, here the
+/// upper one).
 template <class Integrator>
-pair_state run_pair(double y0, double offset0, int steps) {
+pair_state run_pair(double y0, double offset0, int steps, pair_options o = {}) {
   const double L = 6;
   using law = contact::linear_spring_dashpot;
   simulation<law, boundary::lees_edwards, Integrator, features<0, false, false, true>> s;
-  s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, 1.0);
+  s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, o.gdot);
   s.box.offset = offset0;
   const double kn = 2e5;
-  s.contact = {kn, contact::default_kt(kn), contact::gamma_n_from_restitution(0.7, kn, 0.5), 0, 0.5};
-  s.dt = s.collision_time() / 50;
+  s.contact = {kn, contact::default_kt(kn), contact::gamma_n_from_restitution(0.7, kn, 0.5), 0, o.mu};
+  s.dt = s.collision_time() / o.dt_fraction;
   const vec3 r{0.3, 0.93, 0.2};  // |r| = 0.9975: just touching
   const vec3 lower{2.0, y0, 3.0};
   vec3 upper = lower + r;
@@ -52,15 +66,18 @@ pair_state run_pair(double y0, double offset0, int steps) {
   // unit speed with a tangential part: the contact then lasts about t_c
   const vec3 n = (1.0 / norm(r)) * r;
   const vec3 t = vec3{0.5, 0, -0.3} - dot(vec3{0.5, 0, -0.3}, n) * n;
-  const vec3 dc = -1.0 * n + t - vec3{r.y, 0, 0};
-  s.parts.add(lower, 0.5, 1.0, {0.1, -0.2, 0.05}, {1.0, 0, 0});
-  s.parts.add(upper_in_box, 0.5, 1.0, vec3{0.1, -0.2, 0.05} + dc, {0, 2.0, 0});
+  const vec3 dc = -1.0 * n + t - vec3{o.gdot * r.y, 0, 0};
+  s.parts.add(upper_in_box, 0.5, 1.0, vec3{0.1, -0.2, 0.05} + dc, {0, 2.0, 0});  // id 0
+  s.parts.add(lower, 0.5, 1.0, {0.1, -0.2, 0.05}, {1.0, 0, 0});                  // id 1
   s.initialize();
-  for (int k = 0; k < steps; ++k) s.advance();
-  const std::size_t u = s.parts.id[0] == 1 ? 0 : 1;
+  for (int k = 0; k < steps; ++k) {
+    s.advance();
+    if (o.rebuild_every_step) s.rebuild();
+  }
+  const std::size_t u = s.parts.id[0] == 0 ? 0 : 1;
   const auto entries = s.history_table().entries();
   REQUIRE(entries.size() == 1);
-  return {s.parts.force[u], s.parts.torque[u], entries[0].record.ut};
+  return {s.parts.force[u], s.parts.torque[u], entries[0].record.ut, entries[0].record.age};
 }
 
 void check_same(const pair_state& a, const pair_state& b) {
@@ -69,20 +86,148 @@ void check_same(const pair_state& a, const pair_state& b) {
   CHECK(norm(a.f - b.f) < 1e-9 * fs);
   CHECK(norm(a.torque - b.torque) < 1e-9 * ts);
   CHECK(norm(a.ut - b.ut) < 1e-9 * us);
+  CHECK(a.age == b.age);  // the same number of steps in contact, summed in the same order
 }
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("a pair across the sheared boundary feels exactly the bulk force and history", Integrator,
-                   integrate::velocity_verlet, integrate::gear) {
+TEST_CASE_TEMPLATE("a pair across the sheared boundary feels exactly the bulk force, history and age", Integrator,
+                   integrate::velocity_verlet, integrate::leapfrog, integrate::gear, integrate::symplectic_euler) {
   const int steps = 30;  // the pair stays in contact (t_c ≈ 50 steps)
-  const auto bulk = run_pair<Integrator>(2.5, 0.0, steps);
-  CHECK(norm(bulk.ut) > 0);  // the history really evolved
-  // offsets: none, inside the box, and just below L_x so that it wraps past L_x during the run
-  for (double offset0 : {0.0, 2.2, 6.0 - 1e-4}) {
-    CAPTURE(offset0);
-    check_same(bulk, run_pair<Integrator>(5.6, offset0, steps));
+  for (const bool rebuild : {false, true}) {
+    CAPTURE(rebuild);
+    pair_options o;
+    o.rebuild_every_step = rebuild;
+    const auto bulk = run_pair<Integrator>(2.5, 0.0, steps, o);
+    CHECK(norm(bulk.ut) > 0);  // the history really evolved
+    // offsets: none, inside the box, just below L_x (wraps past L_x during the run), and either
+    // side of the fold at ±L_x/2 (a rebuild folds the offset into [−L_x/2, L_x/2))
+    for (double offset0 : {0.0, 2.2, 6.0 - 1e-4, 3.0 - 1e-4, 3.0 + 1e-4, -3.0 + 1e-4}) {
+      CAPTURE(offset0);
+      check_same(bulk, run_pair<Integrator>(5.6, offset0, steps, o));
+    }
   }
+}
+
+TEST_CASE_TEMPLATE("a pair at rest in the streaming flow is sheared the right way, in the bulk and across the boundary",
+                   Integrator, integrate::velocity_verlet, integrate::leapfrog, integrate::gear,
+                   integrate::symplectic_euler) {
+  // Both particles move with the flow (zero peculiar velocity, no spin): the upper one (id 0)
+  // moves along +x relative to the lower by γ̇ r_y. After one step its elastic tangential
+  // displacement is dt γ̇ r_y (x̂ − n_x n) + O(dt²), and the tangential force on it points along
+  // −x. Guards the sign of the relative streaming velocity γ̇ r_ij,y x̂: a flipped sign is
+  // invisible to the bulk/boundary comparison above (both flip) but not here.
+  const double L = 6, gdot = 1.0;
+  for (const double y0 : {2.5, 5.6}) {
+    CAPTURE(y0);
+    simulation<contact::linear_spring_dashpot, boundary::lees_edwards, Integrator, features<0, false, false, true>> s;
+    s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, gdot);
+    s.box.offset = 1.7;
+    const double kn = 2e5;
+    s.contact = {kn, contact::default_kt(kn), 0, 0, 10};
+    s.dt = s.collision_time() / 50;
+    const vec3 r{0.3, 0.93, 0.2};
+    vec3 upper{2.0 + r.x, y0 + r.y, 3.0 + r.z};
+    if (upper.y >= L) upper.y -= L, upper.x -= s.box.offset;
+    s.parts.add(upper, 0.5, 1.0);
+    s.parts.add({2.0, y0, 3.0}, 0.5, 1.0);
+    s.initialize();
+    s.advance();
+    const vec3 n = (1.0 / norm(r)) * r;
+    const vec3 expected = s.dt * gdot * r.y * (vec3{1, 0, 0} - n.x * n);
+    const auto entries = s.history_table().entries();
+    REQUIRE(entries.size() == 1);
+    const vec3 ut = entries[0].record.ut;
+    CHECK(norm(ut - expected) < 1e-2 * norm(expected));  // O(dt) relative: the pair turns a little
+    const std::size_t u = s.parts.id[0] == 0 ? 0 : 1;
+    const vec3 f = s.parts.force[u];
+    const vec3 ft = f - dot(f, n) * n;
+    CHECK(ft.x < 0);
+  }
+}
+
+TEST_CASE_TEMPLATE("stuck pair under shear: the tangential history converges at second order", Integrator,
+                   integrate::velocity_verlet, integrate::leapfrog) {
+  // u_t after a fixed time (0.6 t_c) at dt = t_c/25, /50, /100 against t_c/800. The increment of
+  // a step must be the relative displacement over the step, whose streaming part is γ̇ r_y at
+  // the mid-step separation; taken at the end of the step (as before the fix) it adds
+  // dt²/2 γ̇ Δc_y per step, a first-order error in u_t (measured 4.5e-6 → 2.2e-6 → 1.1e-6).
+  pair_options o;
+  o.mu = 100;  // stuck throughout: the history is smooth in time
+  o.gdot = 20;  // strong shear, so that the streaming term dominates the error
+  auto ut_at = [&](double N) {
+    o.dt_fraction = N;
+    return run_pair<Integrator>(2.5, 0.0, static_cast<int>(std::lround(0.6 * N)), o).ut;
+  };
+  const vec3 ref = ut_at(800);
+  const double e25 = norm(ut_at(25) - ref), e50 = norm(ut_at(50) - ref), e100 = norm(ut_at(100) - ref);
+  MESSAGE(std::string(Integrator::name) << ": |u_t - ref| = " << e25 << " " << e50 << " " << e100);
+  CHECK(std::log2(e25 / e50) > 1.7);
+  CHECK(std::log2(e50 / e100) > 1.7);
+}
+
+TEST_CASE("SLLOD: a free particle keeps its lab velocity, and jumps by the Lees-Edwards velocity across y") {
+  // A lone particle with peculiar velocity (0, c_y, 0): SLLOD gives ċ_x = −γ̇ c_y, so its lab
+  // velocity c_x + γ̇ (y − y_c) stays constant — until it leaves through y = L_y and re-enters at
+  // y = 0 (at the next neighbour rebuild), where the lab velocity drops by exactly γ̇ L_y and x by
+  // the offset. Guards the sign of the SLLOD term (a flipped sign gives ċ_x = +γ̇ c_y).
+  const double L = 6, gdot = 0.7, cy = 2.0;
+  simulation<contact::linear_frictionless, boundary::lees_edwards, integrate::velocity_verlet,
+             features<0, false, false, false>> s;
+  s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, gdot);
+  s.contact = {1e4, 0, 0, 0, 0};
+  s.dt = 1e-3;
+  s.parts.add({1.0, L - 0.3, 3.0}, 0.5, 1.0, {0, cy, 0});
+  s.initialize();
+  auto lab_x = [&]() { return s.parts.velocity[0].x + s.box.streaming_velocity(s.parts.position[0].y).x; };
+  const double u0 = lab_x();
+  bool wrapped = false;
+  double worst_before = 0, worst_after = 0;
+  double y_prev = s.parts.position[0].y;
+  while (s.time < 0.5) {
+    s.advance();
+    const double y = s.parts.position[0].y;
+    if (y < y_prev) wrapped = true;  // the rebuild moved it to the bottom of the box
+    y_prev = y;
+    (wrapped ? worst_after : worst_before) = std::max(wrapped ? worst_after : worst_before,
+                                                      std::abs(lab_x() - (wrapped ? u0 - gdot * L : u0)));
+    CHECK(s.parts.velocity[0].y == cy);
+  }
+  CHECK(wrapped);
+  CHECK(worst_before < 1e-12);
+  CHECK(worst_after < 1e-12);
+}
+
+TEST_CASE("SLLOD: an ideal gas heats at dK/dt = -gdot sum m c_x c_y") {
+  // Free particles (too small and too few to collide in the run): c_y is constant and
+  // c_x(t) = c_x(0) − γ̇ c_y t, so K(t) = K(0) − γ̇ t Σ m c_x c_y + γ̇² t² Σ m c_y²/2 exactly; the
+  // SLLOD kicks integrate this exactly (c_y constant over each kick).
+  const double L = 10, gdot = 1.3;
+  simulation<contact::linear_frictionless, boundary::lees_edwards, integrate::velocity_verlet,
+             features<0, false, false, false>> s;
+  s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, gdot);
+  s.contact = {1e4, 0, 0, 0, 0};
+  s.dt = 1e-3;
+  const counter_rng rng(5);
+  for (int k = 0; k < 8; ++k)
+    s.parts.add({1.0 + k, 1.0 + 1.1 * k, 2.0 + 0.7 * k}, 0.01, 1.0 + 0.1 * k,
+                {rng.normal(3 * k), rng.normal(3 * k + 1), rng.normal(3 * k + 2)});
+  double K0 = 0, P = 0, Q = 0;
+  for (std::size_t i = 0; i < s.parts.size(); ++i) {
+    const vec3 c = s.parts.velocity[i];
+    K0 += 0.5 * s.parts.mass[i] * norm2(c);
+    P += s.parts.mass[i] * c.x * c.y;
+    Q += s.parts.mass[i] * c.y * c.y;
+  }
+  REQUIRE(std::abs(P) > 0.1);
+  s.initialize();
+  while (s.step < 2000) s.advance();
+  double K = 0;
+  for (std::size_t i = 0; i < s.parts.size(); ++i) K += 0.5 * s.parts.mass[i] * norm2(s.parts.velocity[i]);
+  const double t = s.time;
+  const double expected = K0 - gdot * t * P + 0.5 * gdot * gdot * t * t * Q;
+  CHECK(std::abs(K - expected) < 1e-12 * K0);
+  CHECK((K - K0) * (-gdot * P) > 0);  // heats where −γ̇ Σ m c_x c_y > 0, cools otherwise
 }
 
 TEST_CASE("dilute elastic gas under Lees–Edwards shear develops and keeps u_x = γ̇ (y − y_c)") {

@@ -1,6 +1,9 @@
-// The examples' checkpoint/resume contract (SPEC §7): a run to strain S resumed from the final
-// checkpoint of the same run to S/2 prints the same JSON as one uninterrupted run to S (wall-clock
-// keys aside); a checkpoint of a different scene is refused.
+// The examples' checkpoint/resume contract: a run to strain S resumed from the final checkpoint of
+// the same run to S/2 prints the same JSON as one uninterrupted run to S (wall-clock keys aside),
+// also when the checkpoint was written at the very end (nothing left to run: every key must come
+// from the restored state); a checkpoint of a different scene is refused. A missing example binary
+// fails the test (tests/CMakeLists.txt defines RHEODEM_NO_EXAMPLES, and these tests are not built,
+// when the examples are not).
 #include <doctest/doctest.h>
 
 #include <cstdio>
@@ -43,13 +46,16 @@ std::string without_wall_clock(std::string json) {
   return json;
 }
 
+std::string example(const std::string& program) {
+  const std::string exe = examples_dir() + "/" + program;
+  INFO("example binary " << exe);
+  REQUIRE(std::filesystem::exists(exe));  // built with the tests (RHEODEM_BUILD_EXAMPLES): never skip
+  return exe;
+}
+
 void check_resume(const std::string& program, const std::string& args, const std::string& half,
                   const std::string& full) {
-  const std::string exe = examples_dir() + "/" + program;
-  if (!std::filesystem::exists(exe)) {
-    MESSAGE("skipped: " << exe << " not built");
-    return;
-  }
+  const std::string exe = example(program);
   const auto ck = std::filesystem::temp_directory_path() / (program + "_resume_test.ckpt");
   std::filesystem::remove(ck);
   const auto [s1, uninterrupted] = run(exe + " " + args + " " + full + " --json");
@@ -61,6 +67,13 @@ void check_resume(const std::string& program, const std::string& args, const std
   REQUIRE(s3 == 0);
   CHECK(without_wall_clock(resumed) == without_wall_clock(uninterrupted));
   CHECK(without_wall_clock(first_half) != without_wall_clock(uninterrupted));  // the test can fail
+  // resumed from the checkpoint written at the end of the full run: nothing is left to run, and
+  // the JSON must still be the full run's (t*, dt, the averages: all from the restored state)
+  const auto [s4, full_again] = run(exe + " " + args + " " + full + " --json --checkpoint " + ck.string());
+  REQUIRE(s4 == 0);
+  const auto [s5, at_end] = run(exe + " " + args + " " + full + " --json --resume " + ck.string());
+  REQUIRE(s5 == 0);
+  CHECK(without_wall_clock(at_end) == without_wall_clock(uninterrupted));
   std::filesystem::remove(ck);
 }
 
@@ -71,8 +84,7 @@ TEST_CASE("homogeneous_shear: resume from the final checkpoint of a run to S/2 =
 }
 
 TEST_CASE("homogeneous_shear: a checkpoint of another scene is refused") {
-  const std::string exe = examples_dir() + "/homogeneous_shear";
-  if (!std::filesystem::exists(exe)) return;
+  const std::string exe = example("homogeneous_shear");
   const auto ck = std::filesystem::temp_directory_path() / "hs_mismatch_test.ckpt";
   REQUIRE(run(exe + " --box 6 --nu 0.5 --warmup 0 --strain 0.02 --json --checkpoint " + ck.string()).first == 0);
   CHECK(run(exe + " --box 6 --nu 0.55 --warmup 0 --strain 0.04 --json --resume " + ck.string()).first != 0);

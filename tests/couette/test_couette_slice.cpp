@@ -1,4 +1,4 @@
-// The walled Couette slice with gravity (SPEC §4, thesis §3.2): wall-force bookkeeping, wall
+// The walled Couette slice with gravity (thesis §3.2, Fig. 3.2): wall-force bookkeeping, wall
 // friction, batch vs continuous mode, and the scene's measurement helpers.
 #include <doctest/doctest.h>
 
@@ -7,6 +7,7 @@
 
 #include "rheodem/boundary/couette_slice.hpp"
 #include "rheodem/core/parallel.hpp"
+#include "rheodem/measure/sampler.hpp"
 #include "rheodem/scenes/couette_slice.hpp"
 
 using namespace rheodem;
@@ -310,4 +311,38 @@ TEST_CASE("stress-vs-time series: block means that equal the sampler's samples o
   CHECK(series.normal.back() > 0);
   CHECK_THROWS_AS(scenes::couette_series(g, p, 0, s.dt), domain_error);
   CHECK_THROWS_AS(scenes::couette_series(g, p, block, 0.0), domain_error);
+}
+
+TEST_CASE("the generic sampler on a Couette slice: refused without a region, the bed's solid fraction with one") {
+  // Defect guarded: the sampler divided by the neighbour grid's volume, whose height is only a
+  // layout choice (1.5 H0 + 2), so ν and σ came out ~40 % low on a walled slice.
+  auto p = small_bed();
+  system_t s;
+  const cs g = scenes::setup_couette_slice(s, p);
+  scenes::settle_couette_slice(s, p);
+  s.refresh_samples();
+  CHECK_THROWS_WITH_AS(measure::sample(s), doctest::Contains("not periodic along every axis"), configuration_error);
+  // the bed, up to the height the Couette measurements use
+  std::vector<double> scratch;
+  const double H = scenes::stress_height(g, s.parts, p.bed_threshold, p.bed_bin, scratch);
+  measure::sampler_options o;
+  o.measured = {{0, 0, 0}, {g.length_x, g.gap, H}};
+  const auto snap = measure::sample(s, o);
+  CHECK(snap.box.volume == doctest::Approx(g.length_x * g.gap * H));
+  // the solid fraction of the centres below H against an independent count
+  double vs = 0;
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < s.parts.size(); ++i)
+    if (s.parts.position[i].z < H) {
+      vs += 4.0 / 3.0 * std::numbers::pi * std::pow(s.parts.radius[i], 3);
+      ++inside;
+    }
+  CHECK(snap.box.particles == static_cast<double>(inside));
+  const double nu = snap.box.solid_volume / snap.box.volume;
+  CHECK(nu == doctest::Approx(vs / (g.length_x * g.gap * H)).epsilon(1e-12));
+  // a settled bed near its fill fraction (ν0 = 0.64 poured, settled to random packing: 0.55–0.64),
+  // not the ~0.35 of the grid volume
+  CHECK(nu > 0.5);
+  CHECK(nu < 0.66);
+  CHECK(measure::sample(s, o).box.stress.total()(1, 1) > 0);  // compressed between the walls
 }

@@ -72,6 +72,14 @@ TEST_CASE("ratio of means: value and delta-method error") {
   const double exact = 1 / (0.5 * std::sqrt(double(b.size()))) / 3;
   CHECK(r1.error / exact == doctest::Approx(1).epsilon(0.15));
   CHECK(std::abs(r1.value - 2) < 4 * exact);
+  // a ratio with no denominator (an order parameter with no contact in any sample) is undefined:
+  // NaN with a NaN error (null in the JSON), never 0 ± 0
+  const std::vector<double> zeros(100, 0.0);
+  const auto r2 = measure::ratio_of_means(zeros, zeros);
+  CHECK(std::isnan(r2.value));
+  CHECK(std::isnan(r2.error));
+  const auto r3 = measure::ratio_of_means(std::vector<double>{}, std::vector<double>{});
+  CHECK(std::isnan(r3.value));
 }
 
 TEST_CASE("steady-state detector: flags a ramp and a relaxing transient, accepts a stationary series") {

@@ -46,6 +46,28 @@ TEST_CASE("enduring = stuck AND age > t*") {
   CHECK_FALSE(measure::is_enduring(r, 0.0));  // not touching
 }
 
+TEST_CASE("the enduring threshold lies halfway between steps: a whole number of steps is no rounding tie") {
+  // t* = 1.1 t_c at dt = t_c/50 is 55 steps, computed in floating point as 55 ± a few ulps; the
+  // threshold must be 55.5 dt either way, so that a contact is enduring from step 56 on.
+  const double tc = 0.00499921, dt = tc / 50;
+  CHECK(measure::enduring_threshold(1.1 * tc, dt) == doctest::Approx(55.5 * dt).epsilon(1e-14));
+  CHECK(measure::enduring_threshold(55 * dt * (1 - 1e-15), dt) == doctest::Approx(55.5 * dt).epsilon(1e-14));
+  CHECK(measure::enduring_threshold(55 * dt * (1 + 1e-15), dt) == doctest::Approx(55.5 * dt).epsilon(1e-14));
+  // between two steps the rule is "strictly longer than t*": 55.3 steps → enduring from 56 on
+  CHECK(measure::enduring_threshold(55.3 * dt, dt) == doctest::Approx(55.5 * dt).epsilon(1e-14));
+  CHECK(measure::enduring_threshold(55.7 * dt, dt) == doctest::Approx(55.5 * dt).epsilon(1e-14));
+  // an age summed step by step compares the same whatever its last bits
+  double age = 0;
+  for (int k = 0; k < 55; ++k) age += dt;
+  neighbor::contact_record<contact::tangential_history, true> r;
+  r.touching = r.stuck = true;
+  r.age = age;
+  CHECK_FALSE(measure::is_enduring(r, measure::enduring_threshold(1.1 * tc, dt)));
+  r.age += dt;
+  CHECK(measure::is_enduring(r, measure::enduring_threshold(1.1 * tc, dt)));
+  CHECK_THROWS_AS(measure::enduring_threshold(1.0, 0.0), domain_error);
+}
+
 // A compressed FCC crystal (every nearest-neighbour pair overlaps by 1 %) at rest is in
 // equilibrium by symmetry: its 6 N contacts never change, F_t = 0 < μ|F_n| (stuck) and all of
 // them age together. So ρ = 0 exactly while age ≤ t* and ρ = 1 exactly afterwards.
@@ -64,13 +86,16 @@ TEST_CASE("static compressed frictional crystal: rho jumps from 0 to 1 at t*") {
   run(s, 120, sample_every(1, [&](const sim_t& x) { rho.push_back({x.step, sample(x).box.order_parameter()}); }));
   CHECK(sample.t_star() == doctest::Approx(1.1 * s.collision_time()));
   CHECK(sample.last().box.coordination() == 12);
-  // age after step k is (k + 1) dt (the force evaluation in initialize() counts as one)
+  // The age after step k is k dt (initialize() evaluates without advancing anything). t* = 1.1 t_c
+  // is exactly 55 steps, so the contacts are enduring from step 56 on — decided by the rule of
+  // measure::enduring_threshold, not by the last bits of the summed age (which before that rule
+  // made it step 55 or 56 depending on d).
+  REQUIRE(sample.t_star() / s.dt == doctest::Approx(55.0));
   for (const auto& e : rho) {
     const std::uint64_t step = e.first;  // (no structured binding: clang 14 cannot capture one)
     const double r = e.second;
     CAPTURE(step);
-    if ((step + 1) * s.dt < sample.t_star() * (1 - 1e-9)) CHECK(r == 0);
-    else if ((step + 1) * s.dt > sample.t_star() * (1 + 1e-9)) CHECK(r == 1);
+    CHECK(r == (step >= 56 ? 1.0 : 0.0));
   }
 }
 

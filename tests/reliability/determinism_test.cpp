@@ -66,15 +66,17 @@ TEST_CASE("same seed, same thread count: bit-identical runs") {
 }
 
 TEST_CASE("1 vs 2 threads agree to round-off") {
-  if (parallel::max_threads() < 2 && rheodem::parallel::num_threads() < 2) {
-    parallel::set_threads(2);
-    const bool have = parallel::max_threads() >= 2;
-    parallel::set_threads(1);
-    if (!have) {
-      MESSAGE("skipped: built without OpenMP");
-      return;
-    }
-  }
+#if !defined(_OPENMP)
+#if defined(RHEODEM_OPENMP_OFF)
+  MESSAGE("not run: configured with RHEODEM_USE_OPENMP=OFF (no threads to compare)");
+  return;
+#else
+  FAIL("built without OpenMP although RHEODEM_USE_OPENMP is ON (the compiler has no OpenMP): the "
+       "thread-count independence cannot be tested");
+#endif
+#endif
+  parallel::set_threads(2);
+  REQUIRE(parallel::max_threads() >= 2);  // OpenMP is there: two threads must be available
   const Sim a = run(1, 300), b = run(2, 300), c = run(2, 300);
   // 2 threads are themselves reproducible bit for bit
   CHECK(testing::same_bits(b.parts.position, c.parts.position));

@@ -25,22 +25,27 @@ TEST_CASE("contact parameters: k <= 0, negative damping or friction") {
   CHECK_NOTHROW(p.validate());
   auto q = p;
   q.kn = 0;
-  CHECK_THROWS_WITH_AS(q.validate(), "invalid kn = 0: must be > 0", domain_error);
+  CHECK_THROWS_WITH_AS(q.validate(), "invalid contact kn = 0: must be > 0", domain_error);
   q = p;
   q.kn = -5;
-  CHECK_THROWS_WITH_AS(q.validate(), "invalid kn = -5: must be > 0", domain_error);
+  CHECK_THROWS_WITH_AS(q.validate(), "invalid contact kn = -5: must be > 0", domain_error);
   q = p;
   q.kt = -1;
-  CHECK_THROWS_WITH_AS(q.validate(), "invalid kt = -1: must be >= 0", domain_error);
+  CHECK_THROWS_WITH_AS(q.validate(), "invalid contact kt = -1: must be >= 0", domain_error);
   q = p;
   q.mu = -0.1;
-  CHECK_THROWS_WITH_AS(q.validate(), "invalid mu = -0.1: must be >= 0", domain_error);
+  CHECK_THROWS_WITH_AS(q.validate(), "invalid contact mu = -0.1: must be >= 0", domain_error);
   q = p;
   q.gamma_n = -2;
-  CHECK_THROWS_WITH_AS(q.validate(), "invalid gamma_n = -2: must be >= 0", domain_error);
+  CHECK_THROWS_WITH_AS(q.validate(), "invalid contact gamma_n = -2: must be >= 0", domain_error);
   q = p;
   q.kn = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS_WITH_AS(q.validate(), doctest::Contains("invalid kn = nan: must be finite"), domain_error);
+  CHECK_THROWS_WITH_AS(q.validate(), doctest::Contains("invalid contact kn = nan: must be finite"), domain_error);
+  // the caller's name for the parameter set is in the message (a wall's, the floor's, ...)
+  CHECK_THROWS_WITH_AS(q.validate("floor"), doctest::Contains("invalid floor kn = nan"), domain_error);
+  q = p;
+  q.reference_speed = 0;
+  CHECK_THROWS_WITH_AS(q.validate(), "invalid contact reference_speed = 0: must be > 0", domain_error);
 }
 
 TEST_CASE("restitution outside (0, 1] and an overdamped contact") {
@@ -128,7 +133,8 @@ TEST_CASE("simulation set-up: dt, skin, empty system, box below the cutoffs, par
   CHECK_THROWS_WITH_AS(w.initialize(), doctest::Contains("overlap blow-up at step 0"), instability_error);
 }
 
-// ---- the example programs (SPEC §7): exit status 2, the flag and its range, the usage line ----
+#ifndef RHEODEM_NO_EXAMPLES  // built without the examples: nothing to run
+// ---- the example programs: exit status 2, the flag and its range, the usage line ----
 
 namespace {
 
@@ -168,10 +174,8 @@ struct bad_flag {
 
 void check_cli(const char* name, std::initializer_list<bad_flag> cases) {
   const auto exe = examples_dir() / name;
-  if (!std::filesystem::exists(exe)) {
-    MESSAGE("skipped: " << exe.string() << " not built");
-    return;
-  }
+  INFO("example binary " << exe.string());
+  REQUIRE(std::filesystem::exists(exe));  // built with the tests (RHEODEM_BUILD_EXAMPLES): never skip
   for (const auto& c : cases) {
     CAPTURE(c.args);
     const auto r = run(exe, c.args);
@@ -222,3 +226,4 @@ TEST_CASE("CLI couette_slice: bad flags exit 2 with the flag, range and usage") 
                                  {"--time", "--time needs a value"},
                              });
 }
+#endif

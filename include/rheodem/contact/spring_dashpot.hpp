@@ -23,7 +23,10 @@
 #pragma once
 
 #include <cmath>
+#include <string>
+#include <utility>
 
+#include "rheodem/contact/collision.hpp"
 #include "rheodem/contact/geometry.hpp"
 #include "rheodem/contact/lanes.hpp"
 #include "rheodem/core/error.hpp"
@@ -33,19 +36,53 @@ namespace rheodem::contact {
 // Shapes and levers are templates on the number type R: double, or lanes::real (several
 // contacts at once, lanes.hpp).
 
+// Besides f, a shape knows what depends on it: the normal elastic energy (energy audit), the
+// binary collision time (dt, the order parameter's t*) and the largest stiffness (the stability
+// check), so nothing outside this header asks which shape a law has.
+
 /// f(δ/d) = 1.
 struct linear_shape {
   static constexpr const char* name = "linear";
+  static constexpr bool constant_stiffness = true;  // f = 1: the contact is a linear oscillator
   template <class R>
   [[gnu::always_inline]] static R factor(const R& /*delta*/, const R& /*d*/) noexcept { return R(1.0); }
+  /// ½ k_n δ².
+  static double normal_energy(double kn, double delta, double /*d*/) noexcept { return 0.5 * kn * delta * delta; }
+  /// A.10 (independent of the impact speed).
+  static double collision_time(double kn, double gamma_n, double meff, double /*d*/, double /*speed*/) {
+    return contact_time_linear(kn, gamma_n, meff);
+  }
+  /// dF_n/dδ: k_n.
+  static double max_stiffness(double kn, double /*max_overlap_fraction*/) noexcept { return kn; }
+  /// γ_n for restitution e (A.9–A.10 inverted).
+  static double gamma_n_for_restitution(double e, double kn, double meff, double /*d*/, double /*speed*/) {
+    return e == 1.0 ? 0.0 : gamma_n_from_restitution(e, kn, meff);
+  }
 };
 /// f(δ/d) = sqrt(δ/d).
 struct hertz_shape {
   static constexpr const char* name = "hertz";
+  static constexpr bool constant_stiffness = false;
   template <class R>
   [[gnu::always_inline]] static R factor(const R& delta, const R& d) noexcept {
     using std::sqrt;
     return sqrt(delta / d);
+  }
+  /// ∫ k_n sqrt(δ/d) δ dδ = (2/5) k_n δ^{5/2} / sqrt(d).
+  static double normal_energy(double kn, double delta, double d) noexcept {
+    return 0.4 * kn * delta * delta * std::sqrt(delta) / std::sqrt(d);
+  }
+  /// The contact time at impact speed `speed` (∝ speed^{−1/5}; damped: by integration).
+  static double collision_time(double kn, double gamma_n, double meff, double d, double speed) {
+    return gamma_n == 0 ? contact_time_hertz(kn, d, meff, speed) : hertz_collision(kn, gamma_n, d, meff, speed).contact_time;
+  }
+  /// dF_n/dδ = (3/2) k_n sqrt(δ/d), at the largest overlap the guard allows.
+  static double max_stiffness(double kn, double max_overlap_fraction) noexcept {
+    return 1.5 * kn * std::sqrt(max_overlap_fraction);
+  }
+  /// γ_n for restitution e at impact speed `speed` (e depends on the speed for Hertz).
+  static double gamma_n_for_restitution(double e, double kn, double meff, double d, double speed) {
+    return gamma_n_hertz_from_restitution(e, kn, d, meff, speed);
   }
 };
 
@@ -69,14 +106,30 @@ struct spring_dashpot_params {
   double gamma_n = 0;  // normal damping rate (A.5)
   double gamma_t = 0;  // tangential damping rate (A.6)
   double mu = 0;       // Coulomb friction coefficient
+  // The impact speed at which a Hertzian law's restitution and collision time are quoted: γ_n is
+  // set from e at this speed, and t_c (hence dt = t_c/N and the order parameter's t* = 1.1 t_c) is
+  // the contact time at this speed (t_c ∝ v^{−1/5}). The homogeneous-shear scene uses γ̇ d. The
+  // linear law does not depend on it.
+  double reference_speed = 1;
 
+  /// Every parameter with its name, in a fixed order (checkpoints, parameter files, bindings).
+  template <class F> void for_each_field(F&& f) {
+    f("kn", kn); f("kt", kt); f("gamma_n", gamma_n); f("gamma_t", gamma_t); f("mu", mu);
+    f("reference_speed", reference_speed);
+  }
+  template <class F> void for_each_field(F&& f) const {
+    const_cast<spring_dashpot_params&>(*this).for_each_field([&](const char* name, double& v) { f(name, std::as_const(v)); });
+  }
+
+  /// Throws domain_error naming `who` (e.g. "wall 2") and the parameter.
   void validate(const char* who = "contact") const {
-    (void)who;
-    detail::require_positive("kn", kn);
-    detail::require_non_negative("kt", kt);
-    detail::require_non_negative("gamma_n", gamma_n);
-    detail::require_non_negative("gamma_t", gamma_t);
-    detail::require_non_negative("mu", mu);
+    const std::string w = std::string(who) + " ";
+    detail::require_positive(w + "kn", kn);
+    detail::require_non_negative(w + "kt", kt);
+    detail::require_non_negative(w + "gamma_n", gamma_n);
+    detail::require_non_negative(w + "gamma_t", gamma_t);
+    detail::require_non_negative(w + "mu", mu);
+    detail::require_positive(w + "reference_speed", reference_speed);
   }
 };
 

@@ -11,7 +11,8 @@
 //     stuck), and the per-particle wall records;
 //   - the boundary state (box; Lees–Edwards rate, offset, strain), the walls (position, velocity,
 //     parameters), gravity, external damping, the contact parameters;
-//   - dt, time, step, the guard settings, and the integrator's state arrays
+//   - dt, time, step, the guard settings (overlap_limit, guard_every, displacement_limit, force_dt),
+//     and the integrator's state arrays
 //     (Integrator::for_each_array: Gear's scaled derivatives, leapfrog's half-step velocities);
 //   - named user blobs (checkpoint_extras): running averages, RNG counters, ... of the examples.
 //
@@ -45,7 +46,9 @@
 
 namespace rheodem::io {
 
-inline constexpr std::uint32_t checkpoint_version = 1;
+// Version 2: the contact parameters carry reference_speed (Hertz's reference impact speed) and
+// the guard settings displacement_limit. Older files are refused with a clear message.
+inline constexpr std::uint32_t checkpoint_version = 2;
 inline constexpr char checkpoint_magic[8] = {'R', 'H', 'D', 'M', 'C', 'K', 'P', 'T'};
 inline constexpr std::size_t checkpoint_header_size = 32;
 
@@ -260,13 +263,15 @@ Record read_record(byte_reader& rd) {
   return r;
 }
 
-inline void write_params(byte_writer& w, const contact::spring_dashpot_params& p) {
-  w.value(p.kn); w.value(p.kt); w.value(p.gamma_n); w.value(p.gamma_t); w.value(p.mu);
+/// Contact parameters: every field the parameter type lists (for_each_field), in its order.
+template <class Params>
+void write_params(byte_writer& w, const Params& p) {
+  p.for_each_field([&](const char*, const auto& v) { w.value(v); });
 }
-inline contact::spring_dashpot_params read_params(byte_reader& r) {
-  contact::spring_dashpot_params p;
-  p.kn = r.value<double>("kn"); p.kt = r.value<double>("kt"); p.gamma_n = r.value<double>("gamma_n");
-  p.gamma_t = r.value<double>("gamma_t"); p.mu = r.value<double>("mu");
+template <class Params>
+Params read_params(byte_reader& r) {
+  Params p{};
+  p.for_each_field([&](const char* name, auto& v) { v = r.value<std::remove_cvref_t<decltype(v)>>(name); });
   return p;
 }
 
@@ -286,7 +291,8 @@ std::vector<std::byte> encode_checkpoint(const Sim& sim, const checkpoint_extras
 
   s = w.begin_section("CLOK");
   w.value(sim.dt); w.value(sim.time); w.value(sim.step); w.value(sim.max_overlap);
-  w.value(sim.overlap_limit); w.value<std::int32_t>(sim.guard_every); w.value<std::uint8_t>(sim.force_dt);
+  w.value(sim.overlap_limit); w.value<std::int32_t>(sim.guard_every); w.value(sim.displacement_limit);
+  w.value<std::uint8_t>(sim.force_dt);
   w.value<std::uint8_t>(sim.initialized());
   w.end_section(s);
 
@@ -417,6 +423,7 @@ void decode_checkpoint(std::span<const std::byte> image, Sim& sim, checkpoint_ex
   out.max_overlap = r.value<double>("max_overlap");
   out.overlap_limit = r.value<double>("overlap_limit");
   out.guard_every = r.value<std::int32_t>("guard_every");
+  out.displacement_limit = r.value<double>("displacement_limit");
   out.force_dt = r.value<std::uint8_t>("force_dt") != 0;
   const bool was_initialized = r.value<std::uint8_t>("initialized") != 0;
   r.end_section(end, "CLOK");
@@ -444,7 +451,7 @@ void decode_checkpoint(std::span<const std::byte> image, Sim& sim, checkpoint_ex
   }
 
   end = r.section("PARM");
-  out.contact = read_params(r);
+  out.contact = read_params<typename Sim::law_type::params>(r);
   if constexpr (Sim::features_type::gravity) out.gravity.g = r.value<vec3>("gravity");
   if constexpr (Sim::features_type::external_damping) out.damping.b = r.value<double>("damping");
   r.end_section(end, "PARM");
@@ -469,7 +476,7 @@ void decode_checkpoint(std::span<const std::byte> image, Sim& sim, checkpoint_ex
     wl.position = r.value<double>("wall position");
     wl.side = r.value<std::int32_t>("wall side");
     wl.velocity = r.value<vec3>("wall velocity");
-    wl.params = read_params(r);
+    wl.params = read_params<std::remove_cvref_t<decltype(wl.params)>>(r);
     out.wall_force[k] = r.value<vec3>("wall force");
     if (wl.axis < 0 || wl.axis > 2 || (wl.side != 1 && wl.side != -1)) invalid("wall axis or side");
   }

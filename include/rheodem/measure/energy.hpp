@@ -49,19 +49,15 @@ struct energy_terms {
 namespace detail {
 
 template <class Law>
-constexpr bool is_hertz = std::is_same_v<typename Law::shape, contact::hertz_shape>;
-
-template <class Law>
 double lever_arm(double a, double delta) {
   if constexpr (requires { Law::lever::arm(a, delta); }) return Law::lever::arm(a, delta);
   else return a;
 }
 
-/// Normal spring energy of an overlap δ (length scale d in f(δ/d)).
+/// Normal spring energy of an overlap δ (length scale d in f(δ/d)): the law's shape knows it.
 template <class Law>
 double normal_energy(double kn, double delta, double d) {
-  if constexpr (is_hertz<Law>) return 0.4 * kn * delta * delta * std::sqrt(delta) / std::sqrt(d);
-  else return 0.5 * kn * delta * delta;
+  return Law::shape::normal_energy(kn, delta, d);
 }
 
 /// Powers at the end of the last sampled step.

@@ -23,6 +23,13 @@
 // particle with no contact is all fluidlike. kinetic_split::all_fluidlike puts all of it in the
 // fluidlike part.
 //
+// The measured region is the box, [lo, hi) along every axis, unless sampler_options::region gives
+// one. A box that is not periodic along an axis has no volume of its own there — its extent only
+// lays out the neighbour grid (the Couette slice's z: 1.5 H0 + 2, where dividing by it made ν and
+// σ ~40 % low) — so the sampler refuses such a box without a region. With a region, only the
+// particles whose centres lie inside it count (a contact counts half for each partner inside),
+// V is the region's volume and slabs divide the region.
+//
 // Per-slab attribution: a particle's kinetic term goes to the slab of its centre; a contact's
 // virial r_ij ⊗ F_ij (and its count) goes half to the slab of i and half to the slab of j. The slab
 // sums therefore add up exactly to the box sums; slabs should be a few diameters thick for the
@@ -43,12 +50,25 @@ namespace rheodem::measure {
 enum class mean_velocity { box, slab, none };
 enum class kinetic_split { enduring_fraction, all_fluidlike };
 
+/// An axis-aligned measuring region [lo, hi).
+struct region {
+  vec3 lo{0, 0, 0};
+  vec3 hi{0, 0, 0};
+  double volume() const noexcept { return (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z); }
+  bool contains(const vec3& x) const noexcept {
+    return x.x >= lo.x && x.x < hi.x && x.y >= lo.y && x.y < hi.y && x.z >= lo.z && x.z < hi.z;
+  }
+};
+
 struct sampler_options {
   int axis = 1;                 // slab normal
   std::size_t slabs = 1;        // number of slabs
   mean_velocity mean = mean_velocity::box;
   kinetic_split kinetic = kinetic_split::enduring_fraction;
   double t_star = 0;            // enduring-contact age threshold; 0: 1.1 × sim.collision_time()
+  // The measuring region (e.g. the bed of a walled slice, up to its height); required when the
+  // box is not periodic along every axis. Empty (hi = lo): the box.
+  region measured{};
 };
 
 template <class Sim>
@@ -59,6 +79,14 @@ public:
 
   sampler() = default;
   explicit sampler(sampler_options o) : opt_(o) {}
+  /// Resolve t* from the simulation now (instead of at the first sample), so that it is known —
+  /// e.g. reported — even when no sample is ever taken (a run resumed at its end).
+  sampler(sampler_options o, const Sim& sim) : opt_(o) { resolve(sim); }
+
+  /// Resolve t* (the option, or 1.1 sim.collision_time()) if not done yet.
+  void resolve(const Sim& sim) {
+    if (t_star_ <= 0) t_star_ = opt_.t_star > 0 ? opt_.t_star : default_t_star(sim);
+  }
 
   const sampler_options& options() const noexcept { return opt_; }
   /// The t* in use (resolved from the simulation on the first sample when left at 0).
@@ -84,13 +112,42 @@ public:
     if (sim.samples.size() != nl.size())
       throw configuration_error("measure::sampler: the contact samples do not match the neighbour list; "
                                 "sample after sim.advance<true>() or sim.refresh_samples()");
-    if (t_star_ <= 0) t_star_ = opt_.t_star > 0 ? opt_.t_star : default_t_star(sim);
-    const slabs sl = slabs_of(box, opt_.axis, opt_.slabs);
+    resolve(sim);
+    [[maybe_unused]] const double age_threshold = enduring_threshold(t_star_, sim.dt);
+    const bool has_region = opt_.measured.volume() > 0;
+    using B = typename Sim::boundary_type;
+    if (!has_region && !(B::periodic[0] && B::periodic[1] && B::periodic[2]))
+      throw configuration_error(std::string("measure::sampler: the box (") + B::name +
+                                ") is not periodic along every axis, so its extent there is only the neighbour "
+                                "grid's; give the measured region (sampler_options::measured, e.g. the bed up to "
+                                "its height)");
+    if (has_region)
+      for (int a = 0; a < 3; ++a)
+        if (!(opt_.measured.hi[a] > opt_.measured.lo[a]))
+          throw domain_error("sampler region hi - lo", opt_.measured.hi[a] - opt_.measured.lo[a], "> 0 along every axis");
+    const region reg = has_region ? opt_.measured : region{box.lo, box.hi};
+    slabs sl = slabs_of(box, opt_.axis, opt_.slabs);
+    if (has_region) {
+      sl.lo = reg.lo[opt_.axis];
+      sl.hi = reg.hi[opt_.axis];
+      sl.periodic = sl.periodic && sl.lo == box.lo[opt_.axis] && sl.hi == box.hi[opt_.axis];
+    }
     const std::size_t ns = sl.count;
-    const bool one_slab = ns == 1;  // the slab is the box: accumulate once, copy at the end
-    const vec3 L = box.length();
+    const bool one_slab = ns == 1;  // the slab is the region: accumulate once, copy at the end
+    const vec3 L = reg.hi - reg.lo;
     const double V = L.x * L.y * L.z;
     const double area = V / (L[opt_.axis]);
+    // with a region, which particles are inside it (centres wrapped into the box first)
+    inside_.assign(n, 1);
+    coord_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      vec3 x = p.position[i], v = p.velocity[i];
+      if (has_region) {
+        box.wrap(x, v);
+        inside_[i] = reg.contains(x);
+      }
+      coord_[i] = x[opt_.axis];  // the slab coordinate (wrapped into the box with a region)
+    }
 
     out.step = sim.step;
     out.time = sim.time;
@@ -112,7 +169,8 @@ public:
 
     // Pass 1, particles: slab, mass, momentum, spin, solid volume.
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t s = sl.index(p.position[i][opt_.axis]);
+      if (!inside_[i]) continue;
+      const std::size_t s = sl.index(coord_[i]);
       slab_[i] = static_cast<std::uint32_t>(s);
       const double m = p.mass[i], I = 1.0 / p.inv_inertia[i];
       out.box.particles += 1;
@@ -128,7 +186,7 @@ public:
       spin_[ns] += I * p.omega[i];
       inertia_[ns] += I;
       out.box.solid_volume += 4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i];
-      if (!one_slab) sl.add_sphere_volume(p.position[i][opt_.axis], p.radius[i], solid_vol_);
+      if (!one_slab) sl.add_sphere_volume(coord_[i], p.radius[i], solid_vol_);
     }
     if (!one_slab)
       for (std::size_t s = 0; s < ns; ++s) out.slab[s].solid_volume = solid_vol_[s];
@@ -140,17 +198,18 @@ public:
         if (norm2(c.r) == 0) continue;  // not touching (the force loop zeroes those samples)
         const std::uint32_t j = nl.partner[k];
         bool enduring = false;
-        if constexpr (tracked) enduring = is_enduring(sim.records[k], t_star_);
+        if constexpr (tracked) enduring = is_enduring(sim.records[k], age_threshold);
         ++cnt_[i];
         ++cnt_[j];
         if (enduring) { ++end_[i]; ++end_[j]; }
+        if (!inside_[i] && !inside_[j]) continue;
         mat3 w;
         add_outer(w, c.r, c.fn + c.ft);
         const double e = enduring ? 1.0 : 0.0;
-        add_contact(out.box, w, 1.0, e);
+        add_contact(out.box, w, 0.5 * (inside_[i] + inside_[j]), e);
         if (!one_slab) {
-          add_contact(out.slab[slab_[i]], w, 0.5, e);
-          add_contact(out.slab[slab_[j]], w, 0.5, e);
+          if (inside_[i]) add_contact(out.slab[slab_[i]], w, 0.5, e);
+          if (inside_[j]) add_contact(out.slab[slab_[j]], w, 0.5, e);
         }
       }
     }
@@ -159,6 +218,7 @@ public:
     const vec3 u_box = out.box.mean_velocity();
     const vec3 w_box = inertia_[ns] > 0 ? (1.0 / inertia_[ns]) * spin_[ns] : vec3{};
     for (std::size_t i = 0; i < n; ++i) {
+      if (!inside_[i]) continue;
       const std::size_t s = slab_[i];
       vec3 u{}, wm{};
       if (opt_.mean == mean_velocity::box) { u = u_box; wm = w_box; }
@@ -202,6 +262,8 @@ private:
   double t_star_ = 0;
   snapshot snap_;
   std::vector<std::uint32_t> slab_, cnt_, end_;
+  std::vector<char> inside_;
+  std::vector<double> coord_;
   std::vector<double> frac_, solid_vol_, inertia_;
   std::vector<vec3> spin_;
 };

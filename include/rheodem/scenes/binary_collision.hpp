@@ -77,21 +77,16 @@ binary_collision_result binary_collision(const binary_collision_params& in) {
   rheodem::detail::require_non_negative("vt", in.vt);
   rheodem::detail::require_non_negative("mu", in.mu);
   rheodem::detail::require_closed("dt_fraction", in.dt_fraction, 2.0, 1e7);
-  constexpr bool hertz = std::is_same_v<typename Law::shape, contact::hertz_shape>;
+  using shape = typename Law::shape;
   const double meff = 0.5 * in.m, a = 0.5 * in.d;
   binary_collision_result out;
-  if constexpr (hertz) {
-    out.gamma_n = contact::gamma_n_hertz_from_restitution(in.e, in.kn, in.d, meff, in.vn);
-    out.contact_time_analytic =
-        in.e == 1.0 ? contact::contact_time_hertz(in.kn, in.d, meff, in.vn)
-                    : contact::hertz_collision(in.kn, out.gamma_n, in.d, meff, in.vn).contact_time;
-  } else {
-    out.gamma_n = in.e == 1.0 ? 0.0 : contact::gamma_n_from_restitution(in.e, in.kn, meff);
-    out.contact_time_analytic = contact::contact_time_linear(in.kn, out.gamma_n, meff);
-    if (in.vt > 0 && Law::has_tangential)
+  // γ_n from e at the impact speed, and the contact time there (A.9–A.10; Hertz: by integration)
+  out.gamma_n = shape::gamma_n_for_restitution(in.e, in.kn, meff, in.d, in.vn);
+  out.contact_time_analytic = shape::collision_time(in.kn, out.gamma_n, meff, in.d, in.vn);
+  if constexpr (shape::constant_stiffness && Law::has_tangential)
+    if (in.vt > 0)
       out.tangential_restitution_analytic = tangential_restitution_linear(
           in.kn, contact::default_kt(in.kn), out.gamma_n, meff, in.mu, in.e, in.vn, in.vt);
-  }
   out.restitution_analytic = in.e;
   out.dt = out.contact_time_analytic / in.dt_fraction;
 
@@ -102,6 +97,7 @@ binary_collision_result binary_collision(const binary_collision_params& in) {
   s.contact.kt = contact::default_kt(in.kn);
   s.contact.gamma_n = out.gamma_n;
   s.contact.mu = in.mu;
+  s.contact.reference_speed = in.vn;
   s.dt = out.dt;
   // Start with a gap of a quarter diameter along x, placed so that first touch happens at a
   // known instant between steps, and offset along y so that the line of centres is the x axis

@@ -59,6 +59,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <numbers>
 #include <optional>
@@ -410,13 +411,14 @@ public:
       count[b] += 1;
     }
     double zs = 0, za = 0;
+    const double age_threshold = measure::enduring_threshold(t_star, s.dt);
     for (std::size_t i = 0; i < s.nlist.particle_count(); ++i)
       for (std::uint32_t k = s.nlist.offsets[i]; k < s.nlist.offsets[i + 1]; ++k) {
         const auto& rec = s.records[k];
         if (!rec.touching) continue;
         const auto j = s.nlist.partner[k];
         const auto b = bin_of(0.5 * (p.position[i].y + p.position[j].y));  // y is not periodic
-        const bool enduring = measure::is_enduring(rec, t_star);
+        const bool enduring = measure::is_enduring(rec, age_threshold);
         z_all[b] += 1;
         za += 1;
         if (enduring) { z_enduring[b] += 1; zs += 1; }
@@ -441,8 +443,11 @@ public:
     for (std::size_t b = 0; b < nb; ++b) {
       r.y.push_back((static_cast<double>(b) + 0.5) * bin_width);
       r.nu.push_back(volume_norm[b] > 0 ? volume[b] / volume_norm[b] : 0.0);
-      r.vx.push_back(count[b] > 0 ? vx_sum[b] / count[b] : 0.0);
-      r.op.push_back(z_all[b] > 0 ? z_enduring[b] / z_all[b] : 0.0);
+      // a bin without particles has no velocity and one without contacts no order parameter:
+      // NaN (null in the JSON), not a measured 0
+      constexpr double undefined = std::numeric_limits<double>::quiet_NaN();
+      r.vx.push_back(count[b] > 0 ? vx_sum[b] / count[b] : undefined);
+      r.op.push_back(z_all[b] > 0 ? z_enduring[b] / z_all[b] : undefined);
     }
     return r;
   }

@@ -47,11 +47,8 @@ typename Law::params homogeneous_shear_contact(const homogeneous_shear_params& p
   typename Law::params c;
   c.kn = units::kn_from_kstar(p.kstar, units::unit_sphere_density, 1.0, p.gdot);
   c.kt = contact::default_kt(c.kn);
-  constexpr bool hertz = std::is_same_v<typename Law::shape, contact::hertz_shape>;
-  if constexpr (hertz)  // e at the reference impact speed γ̇ d
-    c.gamma_n = p.e == 1.0 ? 0.0 : contact::gamma_n_hertz_from_restitution(p.e, c.kn, 1.0, 0.5, p.gdot);
-  else
-    c.gamma_n = p.e == 1.0 ? 0.0 : contact::gamma_n_from_restitution(p.e, c.kn, 0.5);
+  c.reference_speed = p.gdot;  // γ̇ d: the scale of the relative speeds in the flow (Hertz: e is set there)
+  c.gamma_n = Law::shape::gamma_n_for_restitution(p.e, c.kn, 0.5, 1.0, c.reference_speed);
   c.gamma_t = 0;
   c.mu = p.mu;
   return c;
