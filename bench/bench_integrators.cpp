@@ -2,6 +2,9 @@
 // N ∈ {10, 20, 50, 100, 200} (issue #7 §4). Three error measures, each against its cost:
 //   restitution  : |e_measured − e|/e of a head-on linear collision (scenes::binary_collision),
 //                  e = 0.5 and 0.7, k_n = 2e5; and the contact-time error |t_c − t_c,exact|/t_c.
+//   tangential   : |β_t − β_t,converged| of an elastic oblique impact that stays stuck (v_t = v_n,
+//                  μ = 100; converged: N = 3200), and the largest relative error of u_t over ten
+//                  periods of a long stuck contact with an exact solution (scenes/stuck_contact.hpp).
 //   energy drift : elastic frictionless gas (e = 1, ν = 0.4, 8³ box, T = 1, k_n = 2e5): relative
 //                  change of kinetic + elastic energy over 100 collision times.
 //   shear stress : mean σ_xy of the homogeneous-shear scene (7³, ν = 0.58, μ_p = 0.5, e = 0.7,
@@ -11,7 +14,7 @@
 // other load on the machine barely enters) — and for the gas/collision, steps per t_c (= N).
 // Output: one CSV line per (measure, integrator, N) on stdout.
 //
-//   bench_integrators [--strain S] [--only restitution|energy|stress]
+//   bench_integrators [--strain S] [--only restitution|tangential|energy|stress]
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -22,6 +25,7 @@
 #include "cli.hpp"
 #include "integrator_dispatch.hpp"
 #include "rheodem/scenes/binary_collision.hpp"
+#include "rheodem/scenes/stuck_contact.hpp"
 
 using namespace rheodem;
 
@@ -44,6 +48,25 @@ void restitution_rows() {
                   std::abs(r.contact_time - r.contact_time_analytic) / r.contact_time_analytic);
       std::fflush(stdout);
     }
+}
+
+template <class Integrator>
+void tangential_rows() {
+  auto beta = [](double N) {
+    scenes::binary_collision_params p;
+    p.e = 1.0;
+    p.vt = 1.0;
+    p.mu = 100;
+    p.dt_fraction = N;
+    return scenes::binary_collision<contact::linear_spring_dashpot, Integrator>(p).tangential_restitution;
+  };
+  const double converged = beta(3200);
+  for (double N : fractions) {
+    // N steps per collision time t_c = π/ω, i.e. 2N per period of the stuck oscillation
+    const auto osc = scenes::stuck_oscillation<Integrator>(2 * N, 10);
+    std::printf("tangential,%s,%g,beta_t,%.6e,%.6e\n", Integrator::name, N, std::abs(beta(N) - converged), osc.max_error);
+    std::fflush(stdout);
+  }
 }
 
 /// Kinetic + elastic energy of a frictionless linear system (samples of the last sampling step).
@@ -142,11 +165,12 @@ void stress_row(double N, double strain, const char* tag) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  cli::parser cl(argc, argv, "bench_integrators [--strain S] [--only restitution|energy|stress] [--reference-only]");
+  cli::parser cl(argc, argv,
+                 "bench_integrators [--strain S] [--only restitution|tangential|energy|stress] [--reference-only]");
   cl.flag("--strain").flag("--only").option("--reference-only");
   cl.parse();
   const double strain = cl.get_double("--strain", 10, 0.1, 1e4);
-  const std::string only = cl.get_string("--only", "", {"restitution", "energy", "stress"});
+  const std::string only = cl.get_string("--only", "", {"restitution", "tangential", "energy", "stress"});
   parallel::set_threads(1);
   std::printf("# measure,integrator,N,tag,error_or_value,second(err|cost),cost\n");
   auto each = [&](auto&& f) {
@@ -157,6 +181,7 @@ int main(int argc, char** argv) {
   };
   try {
     if (only.empty() || only == "restitution") each([]<class I>() { restitution_rows<I>(); });
+    if (only.empty() || only == "tangential") each([]<class I>() { tangential_rows<I>(); });
     if (only.empty() || only == "energy") each([]<class I>() { energy_rows<I>(); });
     if (only.empty() || only == "stress") {
       stress_row<integrate::leapfrog>(400, strain, "reference");

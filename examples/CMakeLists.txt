@@ -1,4 +1,4 @@
-# Every examples/*.cpp builds as an executable of the same name (SPEC §7 contracts).
+# Every examples/*.cpp builds as an executable of the same name (their command lines: each program's --help).
 file(GLOB example_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${example_sources})
   get_filename_component(name ${src} NAME_WE)

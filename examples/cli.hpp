@@ -1,4 +1,4 @@
-// examples/cli.hpp — the flag parser shared by the example programs (SPEC §7).
+// examples/cli.hpp — the flag parser shared by the example programs (flags validated, one-line errors naming the flag and its range, exit status 2).
 //
 // Contract: `--help` prints the usage and exits 0; an unknown flag, a missing value or a value
 // outside its range prints one line naming the flag and the valid range, then the usage line, on

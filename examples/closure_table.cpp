@@ -1,4 +1,4 @@
-// closure_table — evaluate one constitutive closure in homogeneous simple shear (SPEC §7), or
+// closure_table — evaluate one constitutive closure in homogeneous simple shear, or
 // sweep every closure over shear rates at fixed ν and write a CSV.
 //
 //   closure_table --model rop-kt|rop-fsm|ktgf|fsm|losert|mu-i|jop-kt|chialvo --nu NU --e E --mu MU

@@ -1,4 +1,4 @@
-// couette_slice — the walled Couette slice with gravity (thesis §3.2, Fig. 3.2; SPEC §4, §7):
+// couette_slice — the walled Couette slice with gravity (thesis §3.2, Fig. 3.2):
 //   couette_slice --nu0 NU --mu MU --mu-wall MW --e E --shear-rate G --vz VZ --box L --time T
 //                 --seed N [--warmup W] [--json] [--threads N] [--closed] [--kstar K]
 //                 [--lammps-data FILE] [--series-interval DT]

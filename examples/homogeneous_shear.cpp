@@ -1,4 +1,4 @@
-// homogeneous_shear — the thesis' homogeneous-shear scene (§4.3, SPEC §7): a Lees–Edwards box at
+// homogeneous_shear — the thesis' homogeneous-shear scene (§4.3): a Lees–Edwards box at
 // solid fraction ν sheared at γ̇ = 1 (shear scaling, d = m = 1: stresses are in m γ̇²/d).
 //
 //   homogeneous_shear --nu NU --mu MU --e E --kstar K --box L --strain S --warmup W --seed N

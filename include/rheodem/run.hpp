@@ -1,4 +1,4 @@
-// rheodem/run.hpp — the run loop and its observers (Boost.Odeint-style, STYLE.md).
+// rheodem/run.hpp — the run loop and its observers (in the manner of Boost.Odeint's observers).
 //
 //   measure::sampler<Sim> sample;  measure::time_average avg;
 //   rheodem::run(sim, n_steps,

@@ -147,7 +147,7 @@ TEST_CASE_TEMPLATE("a pair at rest in the streaming flow is sheared the right wa
 }
 
 TEST_CASE_TEMPLATE("stuck pair under shear: the tangential history converges at second order", Integrator,
-                   integrate::velocity_verlet, integrate::leapfrog) {
+                   integrate::velocity_verlet, integrate::leapfrog, integrate::gear) {
   // u_t after a fixed time (0.6 t_c) at dt = t_c/25, /50, /100 against t_c/800. The increment of
   // a step must be the relative displacement over the step, whose streaming part is γ̇ r_y at
   // the mid-step separation; taken at the end of the step (as before the fix) it adds

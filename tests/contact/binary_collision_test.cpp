@@ -14,7 +14,7 @@
 
 using namespace rheodem;
 
-TEST_CASE("analytic helpers reproduce CLOSURES.md §8b") {
+TEST_CASE("analytic helpers reproduce the printed collision constants (A.9-A.10)") {
   // k_n = 2e5, m_eff = 1/2, e = 0.7 → γ_n = 142.6927, t_c = 4.99921e-3 (independent values)
   const double g = contact::gamma_n_from_restitution(0.7, 2e5, 0.5);
   CHECK(g == doctest::Approx(142.6927).epsilon(1e-6));
@@ -51,12 +51,14 @@ TEST_CASE_TEMPLATE("linear head-on collision: e and t_c within 0.5% at dt = t_c/
     const double err_t = std::abs(r.contact_time / r.contact_time_analytic - 1);
     std::printf("%-17s e=%.1f  restitution error %.2e  contact-time error %.2e\n", Integrator::name, e,
                 err_e, err_t);
-    // SPEC §8 target: 0.5 %. Leapfrog and Gear meet it for every e. Velocity Verlet (LAMMPS
-    // nve/sphere style, damping from the half-step velocity) and symplectic Euler (which produces
-    // the same trajectory, see below) are only first order once γ_n > 0: the damping force lags by
-    // dt/2. Measured at N = 50: e error 1.44 % (e = 0.5), 0.38 % (e = 0.7), 0.04 % (e = 0.9);
-    // t_c error 0.68 % (e = 0.5). That is a property of the scheme, documented in
-    // docs/performance.md, so their bound at e = 0.5 is 2 %; everywhere else the 0.5 % target holds.
+    // Target: 0.5 % at dt = t_c/50. Leapfrog and Gear meet it for every e. Velocity Verlet
+    // (LAMMPS nve/sphere style, damping from the half-step velocity) and symplectic Euler (which
+    // produces the same trajectory, see below) are only first order once γ_n > 0: the damping force
+    // lags by dt/2 (the order itself is asserted in the next test). Measured at N = 50: e error
+    // 1.44 % (e = 0.5), 0.38 % (e = 0.7), 0.04 % (e = 0.9); t_c error 0.68 % (e = 0.5). Their bound
+    // at e = 0.5, 2 %, is not derived: it pins that measured first-order error (× 1.4) as a
+    // regression bound. A change is justified only by a change of the velocity the scheme's damping
+    // sees (then re-measure and say so in docs/performance.md); everywhere else the 0.5 % target holds.
     const bool lagged_damping = std::string_view(Integrator::name) == "velocity_verlet" ||
                                 std::string_view(Integrator::name) == "symplectic_euler";
     const double tol = (lagged_damping && e < 0.6) ? 0.02 : 0.005;

@@ -28,6 +28,7 @@
 #include "rheodem/run.hpp"
 #include "rheodem/scenes/binary_collision.hpp"
 #include "rheodem/scenes/homogeneous_shear.hpp"
+#include "rheodem/scenes/stuck_contact.hpp"
 #include "rheodem/simulation.hpp"
 
 using namespace rheodem;
@@ -45,36 +46,13 @@ double beta_t(auto integrator_tag, double dt_fraction, double kn = 2e5) {
   return scenes::binary_collision<contact::linear_spring_dashpot, decltype(integrator_tag)>(p).tangential_restitution;
 }
 
-/// A sphere resting on a floor at its static overlap m g / k_n, launched along x with its contact
-/// point at speed v0 and held by a stuck contact (μ large, γ_t = 0, no spin at t = 0). The floor's
-/// normal is fixed, so the tangential motion is an exact free oscillator: the contact point of a
-/// solid sphere has mass m_t = m/(1 + m a²/I) = 2m/7 and k_t = 2/7 k_n, so ω_t = sqrt(k_n/m) and
-/// u_t(t) = (v0/ω_t) sin(ω_t t). Returns the relative error of u_t after `periods` periods, as
-/// max over the run of |u − u_exact| / (v0/ω_t).
+/// The long stuck contact of scenes/stuck_contact.hpp (a sphere on a floor oscillating
+/// tangentially under an exact solution): the largest relative error of u_t over `periods`.
 template <class Integrator>
 double stuck_oscillation_error(double steps_per_period, double periods) {
-  using floor_box = boundary::orthogonal_box<true, true, false>;
-  simulation<contact::linear_spring_dashpot, floor_box, Integrator, features<1, true, false, true>> s;
-  s.box = floor_box({0, 0, 0}, {6, 6, 6});
-  const double kn = 2e5, m = 1.0, a = 0.5, g = 1.0, v0 = 1e-3;
-  s.contact = {kn, contact::default_kt(kn), 0, 0, 100};
-  s.walls[0] = {2, 0.0, +1, {}, {kn, contact::default_kt(kn), 0, 0, 100}};
-  s.gravity.g = {0, 0, -g};
-  s.parts.add({3, 3, a - m * g / kn}, a, m, {v0, 0, 0});
-  const double w = std::sqrt(kn / m), period = 2 * std::numbers::pi / w;
-  s.dt = period / steps_per_period;
-  s.force_dt = true;  // ω_n dt = 2π/steps: Gear's bound 1.1 needs ≥ 6 steps; all runs use ≥ 25
-  s.initialize();
-  REQUIRE(norm(s.wall_records[0][0].ut) == 0);  // evaluate-only: no increment at t = 0
-  double worst = 0;
-  const auto n = static_cast<std::uint64_t>(std::llround(periods * steps_per_period));
-  for (std::uint64_t k = 0; k < n; ++k) {
-    s.advance();
-    const double u = s.wall_records[0][0].ut.x;
-    worst = std::max(worst, std::abs(u - v0 / w * std::sin(w * s.time)) / (v0 / w));
-    REQUIRE(s.wall_records[0][0].stuck);
-  }
-  return worst;
+  const auto r = scenes::stuck_oscillation<Integrator>(steps_per_period, periods);
+  REQUIRE(r.stayed_stuck);
+  return r.max_error;
 }
 
 }  // namespace

@@ -100,9 +100,12 @@ TEST_CASE("damped gas: the balance closes, residual ~ dt^2") {
   MESSAGE("damped: D_n = " << a.dissipated_normal() << ", KE lost " << lost << ", residual " << a.residual() << " / "
                            << b.residual() << " ratio " << a.residual() / b.residual());
   CHECK(a.dissipated_normal() > 0.2 * a.initial().kinetic);  // the test must dissipate a lot
-  // the residual is O((dt/t_c)²) relative to the energy turned over: measured 1.4 (dt/t_c)²
-  CHECK(std::abs(a.residual()) < 3 * a.dissipated_normal() / (25.0 * 25.0));
-  // second order: measured ratio 3.6–4.1 for t_c/25 → t_c/50 (±30 % for the contact-onset kinks)
+  // the residual is O((dt/t_c)²) relative to the energy turned over: measured 1.43 D_n (dt/t_c)²
+  // (residual −0.191 at t_c/25); bound ~3× that (see the sheared test below)
+  CHECK(std::abs(a.residual()) < 4 * a.dissipated_normal() / (25.0 * 25.0));
+  // second order: a ratio of 4 for t_c/25 → t_c/50 (measured 3.58–3.94); the window 2.8–5.2 is
+  // an order between 1.5 and 2.4 — contact onsets and ends fall differently on the two step grids,
+  // which adds a little first-order noise. A first-order balance (ratio 2) fails it.
   CHECK(std::abs(a.residual() / b.residual()) == doctest::Approx(4.0).epsilon(0.3));
 }
 
@@ -123,8 +126,14 @@ TEST_CASE("sheared frictional Lees-Edwards box: shear work = dE + dissipation") 
   CHECK(a.shear_work() > 0);  // −γ̇ V σ_yx > 0: the shear feeds energy in
   CHECK(a.dissipated_normal() > 0);
   CHECK(a.dissipated_tangential() > 0);
-  CHECK(std::abs(a.residual()) < 3 * a.shear_work() / (25.0 * 25.0));  // measured 0.1 (dt/t_c)²
-  // second order: measured ratio 3.6–4.1 for t_c/25 → t_c/50 (±30 % for the contact-onset kinks)
+  // measured |residual| = 0.094 W (dt/t_c)² (W = 3733, residual −0.561 at t_c/25). The bound is 3×
+  // that: the run is deterministic, so the margin only covers builds that round differently
+  // (FMA in a -march=native build; other compilers). A wrong sign of the SLLOD or streaming term
+  // leaves the balance open by far more (mutation check: scripts/mutation_check.py).
+  CHECK(std::abs(a.residual()) < 0.3 * a.shear_work() / (25.0 * 25.0));
+  // second order: a ratio of 4 for t_c/25 → t_c/50 (measured 3.58–3.94); the window 2.8–5.2 is
+  // an order between 1.5 and 2.4 — contact onsets and ends fall differently on the two step grids,
+  // which adds a little first-order noise. A first-order balance (ratio 2) fails it.
   CHECK(std::abs(a.residual() / b.residual()) == doctest::Approx(4.0).epsilon(0.3));
 }
 
@@ -144,7 +153,11 @@ TEST_CASE("walled box with gravity and a moving wall: wall work + potential ener
                         << ", D_n = " << a.dissipated_normal() << ", D_t = " << a.dissipated_tangential() << ", residual "
                         << a.residual() << " / " << b.residual() << " ratio " << a.residual() / b.residual());
   CHECK(a.dissipated_normal() > 0);
-  CHECK(std::abs(a.residual()) < 3 * a.dissipated() / (25.0 * 25.0));  // measured 0.5 (dt/t_c)²
-  // second order: measured ratio 3.6–4.1 for t_c/25 → t_c/50 (±30 % for the contact-onset kinks)
+  // measured |residual| = 0.50 D (dt/t_c)² (D = 1059, residual −0.846 at t_c/25); bound 3× that,
+  // for the reason given in the sheared test above
+  CHECK(std::abs(a.residual()) < 1.5 * a.dissipated() / (25.0 * 25.0));
+  // second order: a ratio of 4 for t_c/25 → t_c/50 (measured 3.58–3.94); the window 2.8–5.2 is
+  // an order between 1.5 and 2.4 — contact onsets and ends fall differently on the two step grids,
+  // which adds a little first-order noise. A first-order balance (ratio 2) fails it.
   CHECK(std::abs(a.residual() / b.residual()) == doctest::Approx(4.0).epsilon(0.3));
 }

@@ -3,6 +3,9 @@
 // at the step they appear with the step, particle and quantity named — never a silent NaN.
 #include <doctest/doctest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -28,11 +31,48 @@ TEST_CASE_TEMPLATE("von Neumann: the symplectic schemes are stable exactly up to
   CHECK(testing::sheared_sim<I>::stability_limit() <= w);
 }
 
+namespace {
+/// The spectral radius of Gear's method on x'' = −ω²x built from its published form (Allen &
+/// Tildesley, App. E), independently of the policy's code: the predictor is the Pascal matrix on
+/// the scaled derivatives r_k = dt^k/k! x^(k), k = 0..4; the corrector adds c Δ with
+/// Δ = dt²/2 x''(r0_pred) − r2_pred and c = (19/120, 3/4, 1, 1/2, 1/12). The spin block (4 values,
+/// first order, no torque here: Δ = −w1_pred, d = (3/8, 1, 3/4, 1/6)) is included, as the
+/// policy's step map contains it.
+double gear_reference_radius(double wdt) {
+  auto pascal = [](int n) {
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = i; j < n; ++j) {
+        double b = 1;  // binomial(j, i)
+        for (int k = 0; k < i; ++k) b = b * (j - k) / (k + 1);
+        P(i, j) = b;
+      }
+    return P;
+  };
+  Eigen::VectorXd c(5), g = Eigen::VectorXd::Zero(5);
+  c << 19.0 / 120, 3.0 / 4, 1.0, 1.0 / 2, 1.0 / 12;
+  g(0) = -0.5 * wdt * wdt;  // Δ = −(ω dt)²/2 r0 − r2
+  g(2) = -1;
+  const Eigen::MatrixXd Mx = (Eigen::MatrixXd::Identity(5, 5) + c * g.transpose()) * pascal(5);
+  Eigen::VectorXd d(4), h = Eigen::VectorXd::Zero(4);
+  d << 3.0 / 8, 1.0, 3.0 / 4, 1.0 / 6;
+  h(1) = -1;
+  const Eigen::MatrixXd Mw = (Eigen::MatrixXd::Identity(4, 4) + d * h.transpose()) * pascal(4);
+  return std::max(Mx.eigenvalues().cwiseAbs().maxCoeff(), Mw.eigenvalues().cwiseAbs().maxCoeff());
+}
+}  // namespace
+
 TEST_CASE("von Neumann: Gear-5 is weakly unstable, strongly beyond omega dt = 1.106") {
   using G = integrate::gear;
-  // weak growth: ρ − 1 ∝ (ω dt)^6 at small ω dt (measured 3.7e-8 at 0.1, 4.1e-4 at 0.5)
-  CHECK(testing::spectral_radius<G>(0.1) - 1 == doctest::Approx(3.70e-8).epsilon(0.01));
-  CHECK(testing::spectral_radius<G>(0.5) - 1 == doctest::Approx(4.05e-4).epsilon(0.01));
+  // The policy's step map against the method's published matrices (round-off: the eigenvalues of
+  // two 9×9 maps that agree to ~1e-16 per entry).
+  for (double wdt : {0.1, 0.3, 0.5, 0.8, 1.0, 1.1, 1.2})
+    CHECK(testing::spectral_radius<G>(wdt) == doctest::Approx(gear_reference_radius(wdt)).epsilon(1e-10));
+  // weak growth: ρ − 1 ∝ (ω dt)^6 at small ω dt (the method's local error is O(dt^6) in x for an
+  // oscillator whose corrector is not exact): doubling ω dt multiplies ρ − 1 by 2^6
+  const double g1 = gear_reference_radius(0.05) - 1, g2 = gear_reference_radius(0.1) - 1;
+  CHECK(g1 > 0);
+  CHECK(g2 / g1 == doctest::Approx(64).epsilon(0.05));
   const double w = testing::measured_stability_limit<G>();
   CHECK(w > 1.10);
   CHECK(w < 1.12);

@@ -1,4 +1,4 @@
-// rheodem/boundary/couette_slice.hpp — the walled Couette slice of thesis §3.2, Fig. 3.2 (SPEC §4).
+// rheodem/boundary/couette_slice.hpp — the walled Couette slice of thesis §3.2, Fig. 3.2.
 //
 // A representative slice of the annular shear gap, curvature ignored:
 //   x  periodic (the azimuthal direction), length L_x;
@@ -14,7 +14,7 @@
 // γ_t = 0). Wall velocities along y are zero, so the walls never move their planes; their
 // tangential velocities only enter the relative contact velocity.
 //
-// Stresses on the moving wall (compression positive, SPEC §2; the thesis' "force acting on the
+// Stresses on the moving wall (compression positive, docs/physics.md Conventions; the thesis' "force acting on the
 // inner wall divided by the bed's cross-section considering its expansion or compaction"):
 //   τ_w = −F_x / (L_x H),   σ_w = −F_y / (L_x H),
 // with F the force of the particles on the wall (simulation::wall_force) and H the current bed

@@ -5,7 +5,9 @@
 
 namespace rheodem {
 
-/// Image offsets s ∈ {−1, 0, 1} per axis: the pair vector is r_ij = x_i − (x_j + shift(s)).
+/// Image offsets per axis: the pair vector is r_ij = x_i − (x_j + shift(s)). Wrapped positions
+/// need s ∈ {−1, 0, 1}, except along a sheared x, where the Lees–Edwards offset can make it ±2 at
+/// the folding edge (neighbor::verlet_list::max_image = 2 bounds every listed pair).
 struct pair_image {
   std::int8_t sx = 0, sy = 0, sz = 0;
   friend constexpr bool operator==(const pair_image&, const pair_image&) = default;

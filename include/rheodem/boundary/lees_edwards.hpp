@@ -1,5 +1,5 @@
 // rheodem/boundary/lees_edwards.hpp — homogeneous simple shear u_x = γ̇ (y − y_c):
-// Lees–Edwards images with SLLOD peculiar velocities (SPEC §4, thesis §4.3; Lois et al. 2005).
+// Lees–Edwards images with SLLOD peculiar velocities (thesis §4.3; Lois et al. 2005).
 //
 // The box is periodic in x, y, z. The y-image above the box slides by +offset in x, with
 // offset = γ̇ L_y t, and moves with +γ̇ L_y in x. Particles carry *peculiar* velocities c (lab

@@ -113,7 +113,7 @@ inline double time_step(double tc, double fraction) {
   return tc / fraction;
 }
 
-/// Default tangential stiffness k_t = 2/7 k_n (SPEC §3, Silbert et al. 2001).
+/// Default tangential stiffness k_t = 2/7 k_n (Silbert et al. 2001).
 inline double default_kt(double kn) noexcept { return 2.0 / 7.0 * kn; }
 
 }  // namespace rheodem::contact

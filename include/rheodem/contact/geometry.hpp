@@ -25,7 +25,7 @@ struct geometry {
 struct force_pair {
   vec3 fn;
   vec3 ft;
-  bool stuck = false;  // untruncated |F_t| < μ|F_n| (SPEC §3)
+  bool stuck = false;  // untruncated |F_t| < μ|F_n| (a contact is stuck, else sliding)
 };
 
 }  // namespace rheodem::contact

@@ -1,5 +1,5 @@
 // rheodem/core/packing.hpp — dense random packings of spheres at a target solid fraction,
-// reproducible from a seed (SPEC §3, issue "initial packings").
+// reproducible from a seed (docs/design.md, Packings).
 //
 // Protocol: (1) insert N centres uniformly at random in the box (overlaps allowed) with tiny
 // radii; (2) grow all radii geometrically to their target while relaxing overlaps by overdamped,

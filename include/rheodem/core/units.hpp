@@ -1,4 +1,4 @@
-// rheodem/core/units.hpp — reduced units and the two scalings of the thesis (SPEC §2, Table 3.1).
+// rheodem/core/units.hpp — reduced units and the two scalings of the thesis (thesis Table 3.1; docs/physics.md Conventions).
 //
 // Inside the library every quantity is in reduced units: lengths in particle diameters d, masses
 // in particle masses m. Time (and with it velocity, stress, stiffness) is scaled either by gravity

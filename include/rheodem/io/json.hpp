@@ -1,4 +1,4 @@
-// rheodem/io/json.hpp — a tiny streaming JSON writer for results (SPEC §7).
+// rheodem/io/json.hpp — a tiny streaming JSON writer for results (the examples' --json output).
 //
 // Results are flat-ish objects of numbers, strings, arrays and nested objects; this writer emits
 // them with full double precision (17 significant digits, so values round-trip) and never writes

@@ -8,7 +8,7 @@
 // with tilt xy = the image offset (folded into [−L_x/2, L_x/2)); velocities are lab velocities in
 // the LAMMPS frame (io/lammps_box.hpp). Contact history is not part of a data file.
 //
-// Parameter mapping to pair gran/hooke/history (identical model, SPEC §3):
+// Parameter mapping to pair gran/hooke/history (identical model, docs/physics.md):
 //   pair_style gran/hooke/history  kn kt gamma_n gamma_t mu 1
 // with rheodem's k_n, k_t, γ_n, γ_t, μ as they are (LAMMPS multiplies γ by m_eff as A.5–A.6 do;
 // dampflag 1 keeps the tangential damping). lammps_pair_style() writes that line. For shear use

@@ -1,5 +1,5 @@
 // rheodem/io/measure_json.hpp — writing measured means with their standard errors in the JSON of
-// SPEC §7: every mean `key` comes with `key_err`; a tensor is an object {xx, yy, zz, xy, xz, yz}
+// The examples' JSON: every mean `key` comes with `key_err`; a tensor is an object {xx, yy, zz, xy, xz, yz}
 // and its error an object `key_err` with the same components.
 #pragma once
 
@@ -31,7 +31,7 @@ inline void write_tensor(json_writer& j, std::string_view key, const mat3& t) {
   j.end_object();
 }
 
-/// All the stress parts and scalar means of a time average (the measurement keys of SPEC §7).
+/// All the stress parts and scalar means of a time average (the measurement keys of the examples' JSON).
 inline void write_measurements(json_writer& j, const measure::time_average& avg) {
   for (auto p : measure::all_parts) write_tensor(j, measure::part_name(p), avg.stress(p));
   write_estimate(j, "pressure", avg.pressure());

@@ -8,7 +8,7 @@
 // force evaluation: the current ones for the integrators that do not move positions after it
 // (velocity Verlet, leapfrog, symplectic Euler); Gear's corrector moves them by O(dt⁴) afterwards.
 //
-// Kinetic stress uses peculiar velocities v' = v − ū (SPEC §2):
+// Kinetic stress uses peculiar velocities v' = v − ū (docs/physics.md Conventions):
 //  * mean_velocity::box  — ū is the mass-weighted mean of the stored velocities over the box.
 //    Under Lees–Edwards the stored velocity already is peculiar (the streaming γ̇ (y − y_c) x̂ is
 //    not in it), so this removes only a uniform drift (zero to round-off for SLLOD); in a periodic
@@ -18,7 +18,7 @@
 //  * mean_velocity::none — the stored velocities as they are.
 // The same rule, with inertia weights, removes the mean spin for the rotational temperature.
 //
-// Kinetic split (SPEC §5): kinetic_split::enduring_fraction (default) weights each particle's
+// Kinetic split (docs/measurements.md): kinetic_split::enduring_fraction (default) weights each particle's
 // m v'⊗v' by the fraction of its contacts that are enduring (solidlike) and the rest fluidlike; a
 // particle with no contact is all fluidlike. kinetic_split::all_fluidlike puts all of it in the
 // fluidlike part.

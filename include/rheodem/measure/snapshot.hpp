@@ -1,6 +1,6 @@
 // rheodem/measure/snapshot.hpp — what one sampling step measures, for the whole box and per slab.
 //
-// Stress convention (SPEC §2, pressure tensor, compression positive):
+// Stress convention (docs/physics.md Conventions: pressure tensor, compression positive):
 //   σ = (1/V) [ Σ_i m_i v'_i ⊗ v'_i  +  Σ_contacts r_ij ⊗ F_ij ],
 // r_ij = x_i − x_j(image) as used by the force loop (Lees–Edwards image offset included), F_ij the
 // force on i from j. Shear stress τ = −σ_xy, effective friction μ_eff = τ/σ_yy.
@@ -44,7 +44,7 @@ struct stress_parts {
   }
 };
 
-/// Pressure p = tr σ / 3 and shear stress τ = −σ_xy of a stress tensor (SPEC §2).
+/// Pressure p = tr σ / 3 and shear stress τ = −σ_xy of a stress tensor (docs/physics.md Conventions).
 constexpr double pressure(const mat3& s) noexcept { return s.trace() / 3.0; }
 constexpr double shear_stress(const mat3& s) noexcept { return -s(0, 1); }
 
@@ -67,7 +67,7 @@ struct region_state {
   double temperature() const noexcept { return mass > 0 ? kinetic_sum / (3 * mass) : nan; }
   /// Rotational temperature Σ I|ω'|² / (3 Σ m): equals T at equipartition.
   double rotational_temperature() const noexcept { return mass > 0 ? rotational_sum / (3 * mass) : nan; }
-  /// Z = 2 × contacts / N (rattlers included, SPEC §2).
+  /// Z = 2 × contacts / N (rattlers included).
   double coordination() const noexcept { return particles > 0 ? 2 * contacts / particles : nan; }
   /// ρ = Z_s / Z (4.1); NaN where there are no contacts.
   double order_parameter() const noexcept { return contacts > 0 ? enduring / contacts : nan; }

@@ -39,7 +39,7 @@
 //   profiles in y   ν(y): exact sphere–slab volumes / (L_x Δy H); v_x(y): mean of the particles
 //                   whose centres are in the slab; OP ρ(y) = Σ Z_s / Σ Z (4.1) over the
 //                   particle–particle contacts whose midpoint is in the slab, a contact enduring
-//                   when stuck and older than t* = enduring_factor × t_c (SPEC §5);
+//                   when stuck and older than t* = enduring_factor × t_c (docs/measurements.md);
 //   errors          standard errors of the time means by blocking (measure/block_average.hpp),
 //                   ratios (stress ratio, global OP) by the delta method on a_t − R b_t.
 // couette_series keeps the moving wall's stresses as block means from the start of the shear,
