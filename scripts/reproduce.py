@@ -408,10 +408,16 @@ def check_trends(out, data):
         batch = sorted((r for r in rows if r["vz"] == 0), key=lambda r: r["shear_rate"])
         cont = sorted((r for r in rows if r["vz"] > 0), key=lambda r: r["shear_rate"])
         if len(batch) >= 2:
+            # Not asserted. The thesis' claim (batch-mode stress independent of the shear rate) is
+            # not what our DEM, or LAMMPS on the same scene, finds: τ rises by +23 % (3.4σ, 8 d)
+            # and +44 ± 4 % (14 d) from G = 0.05 to 0.3 (docs/validation.md §6, verdict "differs").
+            # The quick preset's 6 d slice over 30 t0 does not resolve that rise (+9 %, 1.9σ), so
+            # a check either way would assert noise; the change is reported for the record.
             a, b = batch[0], batch[-1]
-            err = 3 * math.hypot(a["tau_err"], b["tau_err"]) + 0.1 * abs(a["tau"])
-            expect(abs(b["tau"] - a["tau"]) < err,
-                   f"batch-mode stress independent of shear rate: {a['tau']:.3g} vs {b['tau']:.3g}")
+            se = math.hypot(a["tau_err"], b["tau_err"])
+            print(f"info batch-mode stress, G = {a['shear_rate']:g} → {b['shear_rate']:g}: {a['tau']:.3g} → "
+                  f"{b['tau']:.3g} ({(b['tau'] / a['tau'] - 1):+.1%}, {(b['tau'] - a['tau']) / se:+.1f}σ)",
+                  file=sys.stderr)
         if len(cont) >= 2:
             a, b = cont[0], cont[-1]
             rise = b["tau"] - a["tau"]

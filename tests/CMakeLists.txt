@@ -46,8 +46,8 @@ if(TARGET test_reliability AND NOT RHEODEM_USE_OPENMP)
 endif()
 
 # The reproduction's quick preset (issue 6): runs the example programs on small boxes and asserts
-# only robust trends (OP rises with ν and μ_p; ROP-KT within 15 % of DEM at ν = 0.45; batch-mode
-# Couette stress independent of shear rate; continuous-mode stress rising with it). ~2 minutes.
+# only robust trends (OP rises with ν and μ_p; ROP-KT within 15 % of DEM at ν = 0.45;
+# continuous-mode Couette stress rising with the shear rate). ~2 minutes.
 find_package(Python3 COMPONENTS Interpreter)
 if(RHEODEM_BUILD_EXAMPLES AND Python3_Interpreter_FOUND)
   add_test(NAME reproduce_quick
