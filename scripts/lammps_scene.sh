@@ -5,12 +5,14 @@
 # half of the run, next to rheodem's homogeneous_shear on the same scene. The independent check
 # that docs/validation.md uses where our DEM disagrees with the thesis.
 #
-#   scripts/lammps_scene.sh BUILD NU MU E KSTAR BOX STRAIN
+#   scripts/lammps_scene.sh BUILD NU MU E KSTAR BOX STRAIN [OUTDIR]
 #   scripts/lammps_scene.sh build 0.45 0.5 0.7 1e5 10 10
+# With OUTDIR, the LAMMPS input and log, rheodem's JSON and the printed summary (summary.txt) are
+# kept there (docs/validation.md's cross-checks are committed this way, validation/lammps/).
 # Skips (exit 0) with a message where LAMMPS is not installed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=$1; nu=$2; mu=$3; e=$4; kstar=$5; box=$6; strain=$7
+build=$1; nu=$2; mu=$3; e=$4; kstar=$5; box=$6; strain=$7; outdir=${8:-}
 command -v lmp >/dev/null 2>&1 || { echo "lammps_scene: LAMMPS (lmp) not installed: skipped"; exit 0; }
 bench=$build/bench/bench_shear
 [[ -x "$bench" ]] || { echo "lammps_scene: $bench missing (build with -DRHEODEM_BUILD_BENCH=ON)"; exit 1; }
@@ -23,7 +25,7 @@ python3 scripts/lammps_shear_input.py "$work/scene.json" "$work/scene.data" "$wo
 lmp -nocite -log "$work/log.lammps" -screen none -in "$work/in.scene"
 "$build/examples/homogeneous_shear" --nu "$nu" --mu "$mu" --e "$e" --kstar "$kstar" --box "$box" \
   --warmup "$(python3 -c "print($strain/2)")" --strain "$(python3 -c "print($strain/2)")" --json > "$work/rheodem.json" 2>/dev/null
-python3 - "$work" <<'PY'
+python3 - "$work" <<'PY' | tee "$work/summary.txt"
 import json, math, sys
 work = sys.argv[1]
 rows, on = [], False
@@ -46,3 +48,8 @@ print(f"LAMMPS : T = {T[0]:.4g} ± {T[1]:.2g}   p = {p[0]:.4g} ± {p[1]:.2g}   t
 print(f"rheodem: T = {r['temperature']:.4g} ± {r['temperature_err']:.2g}   p = {r['pressure']:.4g} ± {r['pressure_err']:.2g}   "
       f"tau = {r['shear_stress']:.4g} ± {r['shear_stress_err']:.2g}")
 PY
+if [[ -n "$outdir" ]]; then
+  mkdir -p "$outdir"
+  cp "$work/in.scene" "$work/log.lammps" "$work/rheodem.json" "$work/summary.txt" "$outdir/"
+  echo "scripts/lammps_scene.sh BUILD $nu $mu $e $kstar $box $strain  ($(lmp -h | grep -m1 'Large-scale'))" > "$outdir/command.txt"
+fi
