@@ -19,7 +19,7 @@ done
 # Walls, gravity and the Couette samplers (open and closed gap), and the binary collision of every
 # law and integrator: the examples' JSON without its wall-clock keys, hashed.
 ex=${1:-build-perf}/examples
-strip_clock() { sed -E 's/"(wall_seconds|particle_steps_per_second)": [^,}]*//g' | sha1sum | cut -c1-16; }
+strip_clock() { sed -E 's/"(wall_seconds|particle_steps_per_second)": ?[^,}]*//g' | sha1sum | cut -c1-16; }
 printf 'couette open   '; "$ex/couette_slice" --box 5 --warmup 0.2 --time 1.0 --shear-rate 0.5 --vz 0.01 --json 2>/dev/null | strip_clock
 printf 'couette closed '; "$ex/couette_slice" --closed --box 5 --nu0 0.58 --warmup 0.2 --time 1.0 --shear-rate 0.5 --json 2>/dev/null | strip_clock
 for law in linear hertz; do

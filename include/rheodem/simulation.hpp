@@ -20,7 +20,9 @@
 #include "rheodem/boundary/plane_wall.hpp"
 #include "rheodem/contact/collision.hpp"
 #include "rheodem/contact/force_loop.hpp"
+#include "rheodem/contact/law.hpp"
 #include "rheodem/contact/spring_dashpot.hpp"
+#include "rheodem/contact/wall_loop.hpp"
 #include "rheodem/core/error.hpp"
 #include "rheodem/core/particles.hpp"
 #include "rheodem/integrate/velocity_verlet.hpp"
@@ -52,7 +54,7 @@ template <bool On> struct damping_coefficient { static constexpr bool enabled = 
 template <> struct damping_coefficient<true> { static constexpr bool enabled = true; double b = 0; };
 }  // namespace detail
 
-template <class Law, class Boundary, class Integrator = integrate::velocity_verlet,
+template <contact::contact_law Law, class Boundary, class Integrator = integrate::velocity_verlet,
           class Features = features<>>
 class simulation {
 public:
@@ -60,14 +62,15 @@ public:
   using boundary_type = Boundary;
   using integrator_type = Integrator;
   using features_type = Features;
-  using record = neighbor::contact_record<typename Law::history, Features::track_age>;
+  using record = neighbor::contact_record<typename Law::template history<double>, Features::track_age>;
+  using wall_type = boundary::basic_plane_wall<typename Law::params>;
   static constexpr std::size_t n_walls = Features::walls;
 
   // ---- state (public: a system is a plain bundle; invariants are restored by initialize()) ----
   particles parts;
   Boundary box;
   typename Law::params contact{};                 // particle–particle parameters
-  std::array<boundary::plane_wall, n_walls> walls{};
+  std::array<wall_type, n_walls> walls{};
   std::array<vec3, n_walls> wall_force{};         // force of the particles on each wall, last step
   [[no_unique_address]] detail::gravity_field<Features::gravity> gravity;
   [[no_unique_address]] detail::damping_coefficient<Features::external_damping> damping;
@@ -151,11 +154,11 @@ public:
     }
   }
 
-  /// Time of a binary collision of two particles like the first one (A.10; Hertz: at the impact
-  /// speed contact.reference_speed, the one its γ_n was set at).
+  /// Time of a binary collision of two particles like the first one, as the law defines it (A.10;
+  /// Hertz: at its reference impact speed, the one its γ_n was set at).
   double collision_time() const {
     const double m = parts.size() ? parts.mass[0] : 1.0, a = parts.size() ? parts.radius[0] : 0.5;
-    return Law::shape::collision_time(contact.kn, contact.gamma_n, 0.5 * m, 2 * a, contact.reference_speed);
+    return Law::collision_time(contact, 0.5 * m, 2 * a);
   }
 
   /// Largest stable ω dt of the integrator on an undamped spring (von Neumann analysis of the
@@ -289,7 +292,7 @@ private:
     detail::require_positive("neighbour skin", nlist.skin);
     if (!force_dt) {
       const double m = parts.mass[0];
-      const double kmax = Law::shape::max_stiffness(contact.kn, overlap_limit);  // at the overlap bound
+      const double kmax = Law::max_stiffness(contact, 2 * parts.radius[0], overlap_limit);  // at the overlap bound
       const double omega = std::sqrt(kmax / (0.5 * m));
       if (omega * dt > stability_limit()) {
         std::ostringstream os;

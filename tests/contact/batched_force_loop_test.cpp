@@ -1,11 +1,11 @@
 // The batched (SIMD-lane) force loop against the scalar reference loop.
 //
-// The lane form of each spring–dashpot law performs the scalar law's IEEE operations in the same
-// order, and the batched loop adds forces in the scalar loop's order (force_loop.hpp). So unless
-// the compiler contracts a*b+c into FMAs (it may, differently in the two paths, once FMA is
-// enabled, e.g. with -march=native), both give the same bits; with FMA they differ by round-off.
-// The scalar reference is contact::scalar_path<Law>: the same law with its lane form hidden, which
-// sends the force loop down its scalar path.
+// A law's one evaluate template, instantiated for the SIMD lanes, performs the scalar
+// instantiation's IEEE operations in the same order, and the batched loop adds forces in the
+// scalar loop's order (force_loop.hpp). So unless the compiler contracts a*b+c into FMAs (it may,
+// differently in the two paths, once FMA is enabled, e.g. with -march=native), both give the same
+// bits; with FMA they differ by round-off. The scalar reference is contact::scalar_path<Law>: the
+// same law marked not vectorizable, which sends the force loop down its scalar path.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -51,10 +51,12 @@ constexpr bool exact_expected = true;
 }  // namespace
 
 #if RHEODEM_HAS_LANES
-static_assert(contact::loop_detail::has_lanes<contact::linear_spring_dashpot>);
-static_assert(contact::loop_detail::has_lanes<contact::hertz_frictionless>);
-static_assert(!contact::loop_detail::has_lanes<scalar_only<contact::linear_spring_dashpot>>);
+static_assert(contact::law_detail::vectorizable<contact::linear_spring_dashpot>());
+static_assert(contact::law_detail::vectorizable<contact::hertz_frictionless>());
+static_assert(!contact::law_detail::vectorizable<scalar_only<contact::linear_spring_dashpot>>());
+static_assert(contact::contact_law<scalar_only<contact::linear_spring_dashpot>>);
 using clipped_linear = contact::spring_dashpot<contact::linear_shape, true, true>;
+using contact_point_linear = contact::spring_dashpot<contact::linear_shape, true, false, contact::contact_point_lever>;
 
 /// Each of W lanes of Law's lane form against its scalar form.
 template <class Law, int W>
@@ -72,15 +74,17 @@ void check_lanes_equal_scalar() {
     if (set == 2) prm.mu = 0;
     for (int batch = 0; batch < 200; ++batch) {
       contact::geometry g[W];
-      typename Law::history h[W];
-      contact::lanes::basic_geometry<W> gl;
-      contact::lanes::basic_vec<W> utl;
+      typename Law::template history<double> h[W];
+      contact::pair_geometry<contact::lanes::basic_real<W>> gl;
+      typename Law::template history<contact::lanes::basic_real<W>> hl;
       for (int l = 0; l < W; ++l) {
         vec3 n{rng.normal(c++), rng.normal(c++), rng.normal(c++)};
         n *= 1.0 / norm(n);
         g[l].n = n;
         g[l].delta = 0.05 * rng.uniform(c++);
         g[l].d = 1.0;
+        g[l].ai = 0.4 + 0.2 * rng.uniform(c++);  // unequal radii: the levers differ
+        g[l].aj = 0.4 + 0.2 * rng.uniform(c++);
         g[l].meff = 0.25 + 0.5 * rng.uniform(c++);
         g[l].vn = 3 * rng.normal(c++);
         vec3 vt{rng.normal(c++), rng.normal(c++), rng.normal(c++)};
@@ -99,6 +103,8 @@ void check_lanes_equal_scalar() {
               lane([&](int l) { return g[l].n.z; })};
       gl.delta = lane([&](int l) { return g[l].delta; });
       gl.d = lane([&](int l) { return g[l].d; });
+      gl.ai = lane([&](int l) { return g[l].ai; });
+      gl.aj = lane([&](int l) { return g[l].aj; });
       gl.meff = lane([&](int l) { return g[l].meff; });
       gl.vn = lane([&](int l) { return g[l].vn; });
       gl.vt = {lane([&](int l) { return g[l].vt.x; }), lane([&](int l) { return g[l].vt.y; }),
@@ -106,10 +112,10 @@ void check_lanes_equal_scalar() {
       gl.vt_step = {lane([&](int l) { return g[l].vt_step.x; }), lane([&](int l) { return g[l].vt_step.y; }),
                     lane([&](int l) { return g[l].vt_step.z; })};
       if constexpr (Law::has_tangential)
-        utl = {lane([&](int l) { return h[l].ut.x; }), lane([&](int l) { return h[l].ut.y; }),
-               lane([&](int l) { return h[l].ut.z; })};
+        hl.ut = {lane([&](int l) { return h[l].ut.x; }), lane([&](int l) { return h[l].ut.y; }),
+                 lane([&](int l) { return h[l].ut.z; })};
       const double dt = 1e-4;
-      const contact::lanes::basic_force_pair<W> out = Law::evaluate(prm, gl, utl, dt);
+      const auto out = Law::evaluate(prm, gl, hl, dt);
       for (int l = 0; l < W; ++l) {
         const contact::force_pair ref = Law::evaluate(prm, g[l], h[l], dt);
         // Round-off budget with FMA: a few ulps of the largest term, 1e-13 of |F|.
@@ -117,7 +123,10 @@ void check_lanes_equal_scalar() {
         CHECK(same(vec3{out.fn.x[l], out.fn.y[l], out.fn.z[l]}, ref.fn, s, 1e-13));
         CHECK(same(vec3{out.ft.x[l], out.ft.y[l], out.ft.z[l]}, ref.ft, s, 1e-13));
         if constexpr (Law::has_tangential) {
-          CHECK(same(vec3{utl.x[l], utl.y[l], utl.z[l]}, h[l].ut, norm(h[l].ut) + 1e-12, 1e-12));
+          CHECK(same(vec3{hl.ut.x[l], hl.ut.y[l], hl.ut.z[l]}, h[l].ut, norm(h[l].ut) + 1e-12, 1e-12));
+          const double ts = norm(ref.torque_i) + norm(ref.torque_j) + 1e-300;
+          CHECK(same(vec3{out.torque_i.x[l], out.torque_i.y[l], out.torque_i.z[l]}, ref.torque_i, ts, 1e-13));
+          CHECK(same(vec3{out.torque_j.x[l], out.torque_j.y[l], out.torque_j.z[l]}, ref.torque_j, ts, 1e-13));
           CHECK(bool(out.stuck[l]) == ref.stuck);
           (ref.stuck ? stuck_seen : sliding_seen) += 1;
         }
@@ -132,7 +141,7 @@ void check_lanes_equal_scalar() {
 
 TEST_CASE_TEMPLATE("lanes: each lane of the law equals the scalar law", Law, contact::linear_spring_dashpot,
                    contact::hertz_mindlin, contact::linear_frictionless, contact::hertz_frictionless,
-                   clipped_linear) {
+                   clipped_linear, contact_point_linear) {
   // The native width and 4 lanes (the AVX2 copy of the loop in a baseline build; here compiled
   // for this translation unit's target, which checks the lane arithmetic, not the AVX2 code).
   check_lanes_equal_scalar<Law, contact::lanes::width>();

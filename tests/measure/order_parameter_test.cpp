@@ -31,7 +31,7 @@ static void region_sum_check(const measure::snapshot& snap) {
 }
 
 TEST_CASE("enduring = stuck AND age > t*") {
-  neighbor::contact_record<contact::tangential_history, true> r;
+  neighbor::contact_record<contact::tangential_history<double>, true> r;
   r.touching = true;
   r.stuck = true;
   r.age = 1.0;
@@ -59,7 +59,7 @@ TEST_CASE("the enduring threshold lies halfway between steps: a whole number of 
   // an age summed step by step compares the same whatever its last bits
   double age = 0;
   for (int k = 0; k < 55; ++k) age += dt;
-  neighbor::contact_record<contact::tangential_history, true> r;
+  neighbor::contact_record<contact::tangential_history<double>, true> r;
   r.touching = r.stuck = true;
   r.age = age;
   CHECK_FALSE(measure::is_enduring(r, measure::enduring_threshold(1.1 * tc, dt)));

@@ -153,7 +153,7 @@ TEST_CASE("history is carried in a canonical orientation when a re-sort swaps i 
   auto p = random_particles(box.lo, box.hi, 300, 21, false);
   neighbor::verlet_list nl;
   nl.build(p, box, 0.0);
-  using record = neighbor::contact_record<contact::tangential_history, true>;
+  using record = neighbor::contact_record<contact::tangential_history<double>, true>;
   std::vector<record> rec(nl.size());
   std::map<std::pair<std::uint32_t, std::uint32_t>, vec3> seen_from_first;  // (id_i, id_j) → u_t
   for (std::uint32_t i = 0; i < nl.particle_count(); ++i)

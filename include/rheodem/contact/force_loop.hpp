@@ -1,19 +1,25 @@
-// rheodem/contact/force_loop.hpp — the one templated force loop: neighbour iteration, images,
-// relative velocities, Newton's third law, history bookkeeping and (on sampling steps only) the
-// per-contact record needed by the stress measurements. Everything a law does not need
-// is compiled out: no history array for frictionless laws without OP tracking, no torque for
-// frictionless laws, no sample buffer writes unless `Sample`.
+// rheodem/contact/force_loop.hpp — the particle–particle force loop: neighbour iteration, images,
+// the pair geometry, Newton's third law, history bookkeeping and (on sampling steps only) the
+// per-contact record the stress measurements need. The physics is the law's (contact/law.hpp);
+// this file only computes what the law asks for (its flags: tangential velocities, spins) and
+// compiles out the rest: no history array for frictionless laws without OP tracking, no torque
+// for laws without a tangential force, no sample writes unless `Sample`.
 //
 // Two kinds of evaluation (the template bool Commit):
-//  * a time step's (Commit = true): each touching contact's tangential history advances by
-//    dt × its contact-point velocity over the step, its age by dt, its stuck flag is set, and the
-//    record of a contact that has ended is cleared;
+//  * a time step's (Commit = true): each interacting contact's history advances by dt × its
+//    contact-point velocity over the step, its age by dt, its stuck flag is set, and the record of
+//    a contact that has ended is cleared;
 //  * evaluate-only (Commit = false; initialisation and re-sampling): the forces of the current
 //    state with the stored history, and no contact record is written — so any number of such
 //    evaluations leave the state as it was (LAMMPS' setup evaluation does not advance the
 //    history either).
 //
-// Threads: each thread accumulates over a static block of i, thread 0 into the particle arrays,
+// Two iteration strategies over the same law: the scalar body, and the batched loop, which
+// evaluates W contacts at once in SIMD lanes for laws that are `vectorizable` (the law's one
+// evaluate template instantiated for lanes::basic_real<W>; the instruction set is chosen in
+// contact/detail/isa.hpp). Both give the same bits.
+//
+// Threads: each thread accumulates over a static block of i, thread 0 into the output arrays,
 // the others into their own force/torque buffers, which are then added in thread order: a run is
 // bit-reproducible for a given thread count and differs between thread counts only by the
 // round-off of that final sum.
@@ -22,45 +28,42 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <concepts>
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
-#include "rheodem/boundary/plane_wall.hpp"
-#include "rheodem/contact/geometry.hpp"
+#include "rheodem/contact/detail/isa.hpp"
 #include "rheodem/contact/lanes.hpp"
+#include "rheodem/contact/law.hpp"
 #include "rheodem/core/parallel.hpp"
 #include "rheodem/core/particles.hpp"
 #include "rheodem/neighbor/pair_history.hpp"
 #include "rheodem/neighbor/verlet_list.hpp"
 
-// A baseline x86-64 build (no AVX2 at compile time) also carries an AVX2 copy of the batched loop.
-#if RHEODEM_HAS_LANES && defined(__x86_64__) && !defined(__AVX2__) && !defined(RHEODEM_NO_DISPATCH)
-#define RHEODEM_LANES_DISPATCH 1
-#else
-#define RHEODEM_LANES_DISPATCH 0
-#endif
-
 namespace rheodem::contact {
 
 /// What a sampling step records per listed pair (or per particle–wall pair): the branch vector
-/// r_ij at evaluation time and the two force parts on i. Zero for pairs not touching.
+/// r_ij at evaluation time, the two force parts on i and the torques on i and j (zero for laws
+/// without a tangential force). All zero for pairs not interacting.
 struct contact_sample {
   vec3 r;
   vec3 fn;
   vec3 ft;
+  vec3 ti;
+  vec3 tj;
 };
 
 /// The velocities of the step's drift, where they differ from the velocities the force sees
 /// (Integrator::separate_step_velocity: leapfrog's half-step velocities, Gear's predictor chord):
-/// the contacts' tangential history advances with these. Null: the particles' own velocity and ω.
+/// the contacts' history advances with these. Null: the particles' own velocity and ω.
 struct step_motion {
   const vec3* velocity = nullptr;
   const vec3* omega = nullptr;
 };
 
 /// Per-thread scratch reused between steps (no allocation per step once sized). Thread 0 adds
-/// into the particle arrays directly; threads 1.. each have a buffer, which the thread zeroes
+/// into the output arrays directly; threads 1.. each have a buffer, which the thread zeroes
 /// itself at the start of the parallel region (not the master, serially, for all of them).
 struct force_scratch {
   std::vector<std::vector<vec3>> force, torque;
@@ -74,6 +77,13 @@ struct force_scratch {
       torque[t].resize(n);
     }
   }
+};
+
+/// The same law with its lanes form hidden: the force loop then takes its scalar path. The
+/// reference the batched path is tested and benchmarked against.
+template <class Law>
+struct scalar_path : Law {
+  static constexpr bool vectorizable = false;
 };
 
 namespace loop_detail {
@@ -98,25 +108,86 @@ struct listed_pair {
   return {xi - (x[j] + shift[image_code(image[k])]), ai + radius[j]};
 }
 
+/// Whether a listed pair interacts: it overlaps, or — for a law that reaches beyond contact — it
+/// was interacting and has not separated by more than the law's range (the touching predicate of
+/// the contract; a new contact always forms at δ ≥ 0).
+template <class Law, class Record>
+[[gnu::always_inline]] inline bool interacting(const listed_pair& pair, const Record& rec, const typename Law::params& p,
+                                               double ai, double aj) noexcept {
+  if (pair.touching()) return true;
+  if constexpr (law_detail::reaches_beyond_contact<Law>()) {
+    if (!rec.touching) return false;
+    const double reach = pair.rsum + Law::range(p, ai, aj);
+    return norm2(pair.r) < reach * reach;
+  } else {
+    (void)rec, (void)p, (void)ai, (void)aj;
+    return false;
+  }
+}
+
+/// The relative tangential velocity over the step, vt_step (contact/law.hpp), of the scalar paths:
+/// from the drift velocities where the integrator keeps them apart (SeparateStep), else from the
+/// evaluation velocities; under shear the streaming part is that of the mid-step separation.
+/// cs: the relative drift velocity (the peculiar one under shear), s_ij: the contact points'
+/// spin term a_i ω_i + a_j ω_j of the drift.
+template <bool SeparateStep, class Boundary>
+[[gnu::always_inline]] inline vec3 step_tangential(const Boundary& box, const vec3& r, const vec3& n, double dt,
+                                                   vec3 cs, const vec3& spin, const vec3& vt,
+                                                   const vec3& c_eval) noexcept {
+  if constexpr (SeparateStep) {
+    if constexpr (Boundary::sheared) cs += box.relative_streaming_velocity(r - (0.5 * dt) * cs);
+    return cs - dot(cs, n) * n - cross(spin, n);
+  } else if constexpr (Boundary::sheared) {
+    // the drift velocities are those of the evaluation; only the streaming part changes: it is
+    // that of the mid-step separation r − dt/2 (c_i − c_j)
+    const vec3 dv = box.relative_streaming_velocity((0.5 * dt) * c_eval);
+    (void)cs, (void)spin;
+    return vt - (dv - dot(dv, n) * n);
+  } else {
+    (void)box, (void)r, (void)n, (void)dt, (void)cs, (void)spin, (void)c_eval;
+    return vt;
+  }
+}
+
 #if RHEODEM_HAS_LANES
-/// Whether Law has the lanes form of evaluate (spring_dashpot.hpp); other laws use the scalar loop.
-template <class Law>
-concept has_lanes = requires(const typename Law::params& prm, const lanes::geometry& g, lanes::vec& ut) {
-  { Law::evaluate(prm, g, ut, 0.0) } -> std::same_as<lanes::force_pair>;
-};
+/// A law's lanes history from W records (lane l from record k[l]), field by field: each field's
+/// offset inside the scalar history is taken from a prototype, so any law's history works.
+template <int W, class Law, class Record>
+RHEODEM_LANES_INLINE void gather_history(typename Law::template history<lanes::basic_real<W>>& hl, const Record* rec,
+                                         const std::uint32_t* k) noexcept {
+  using HL = typename Law::template history<lanes::basic_real<W>>;
+  const auto& proto = rec[k[0]].history();
+  HL::zip(
+      [&](auto& lane_field, const auto& proto_field) __attribute__((always_inline)) {
+        using F = std::remove_cvref_t<decltype(proto_field)>;
+        const std::ptrdiff_t off = reinterpret_cast<const char*>(&proto_field) - reinterpret_cast<const char*>(&proto);
+        lanes::load_lanes<W>(lane_field, [&](int l) -> const F& {
+          return *reinterpret_cast<const F*>(reinterpret_cast<const char*>(&rec[k[l]].history()) + off);
+        });
+      },
+      hl, proto);
+}
+/// Lane l of a lanes history back into a scalar history.
+template <int W, class Law, class History>
+RHEODEM_LANES_INLINE void scatter_history(const typename Law::template history<lanes::basic_real<W>>& hl, int l,
+                                          History& out) noexcept {
+  using HL = typename Law::template history<lanes::basic_real<W>>;
+  HL::zip([&](const auto& lane_field, auto& field) __attribute__((always_inline)) { field = lanes::lane<W>(lane_field, l); },
+          hl, out);
+}
 
 /// The batched pair loop over particles [i_begin, i_end), in chunks of up to `capacity` touching
 /// pairs, three passes per chunk:
 ///  A (scalar, every listed pair): branch vector, overlap test, branch-free compaction of the
 ///    touching pairs into the chunk buffer; resets the record of a contact that has just ended;
-///  B (lanes): geometry and law for W touching pairs at a time (gathers from the
-///    particle arrays and the records; the history, flags and ages written back);
+///  B (lanes): geometry and law for W touching pairs at a time (gathers from the particle arrays
+///    and the records; the history, flags and ages written back);
 ///  C (scalar, touching pairs): Newton's third law into F and T, samples.
 /// Forces reach F in the order of the scalar body (F[i] summed over its pairs first, then added),
 /// so both paths give the same bits unless a particle's list overflows a chunk, or FMA
 /// contraction differs between the two.
-/// Always inlined into the copy of the loop that calls it (one per instruction set, below), so
-/// its lane code is compiled for that copy's target.
+/// Always inlined into the copy of the loop that calls it (one per instruction set,
+/// detail/isa.hpp), so its lane code is compiled for that copy's target.
 template <int W, bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
                                           std::vector<contact_sample>& samples, const typename Law::params& prm,
@@ -125,9 +196,16 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
   constexpr bool keep_records = Record::stores;
   constexpr bool write_records = keep_records && Commit;
   constexpr bool tangential = Law::has_tangential;
-  const double dt_history = Commit ? dt : 0.0;  // evaluate-only: the stored history as it is
+  constexpr bool spin = law_detail::uses_spin<Law>();
+  [[maybe_unused]] constexpr bool extra = law_detail::extra_torques<Law>();
+  static_assert(!law_detail::reaches_beyond_contact<Law>(),
+                "a law that reaches beyond contact runs in the scalar loop (vectorizable = false)");
   using real = lanes::basic_real<W>;
   using lvec = lanes::basic_vec<W>;
+  using lane_history = typename Law::template history<real>;
+  // a law whose history holds anything: gathered into lanes and written back field by field
+  constexpr bool has_state = keep_records && !std::is_empty_v<typename Law::template history<double>>;
+  const double dt_history = Commit ? dt : 0.0;  // evaluate-only: the stored history as it is
   // 256 pairs: the chunk (≈ 40 kB with its results) stays in L1; flushed at a particle boundary
   // once fewer than `slack` free slots remain, so only a list longer than slack is ever split.
   constexpr int capacity = 256, slack = 64;
@@ -157,6 +235,12 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
     return lvec{lanes::gather<W>([&](int l) { return at(l).x; }), lanes::gather<W>([&](int l) { return at(l).y; }),
                 lanes::gather<W>([&](int l) { return at(l).z; })};
   };
+  // W particle vectors a[index[l]] as lanes.
+  [[maybe_unused]] auto gather_vec = [](const vec3* a, const std::uint32_t* index) __attribute__((always_inline)) {
+    lvec out;
+    lanes::load_lanes<W>(out, [&](int l) -> const vec3& { return a[index[l]]; });
+    return out;
+  };
 
   // Passes B and C over the pos pairs of the chunk. pos is passed by value (and the chunk reset by
   // the caller) so that pass A keeps it in a register: a captured counter would be stored and
@@ -178,7 +262,7 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
       const lvec r{lanes::load<W>(c.rx + b), lanes::load<W>(c.ry + b), lanes::load<W>(c.rz + b)};
       const real rsum = lanes::load<W>(c.rsum + b);
       const real rl = sqrt(lanes::norm2(r)), inv_r = 1.0 / rl;
-      lanes::basic_geometry<W> g;
+      pair_geometry<real> g;
       g.n = inv_r * r;
       g.delta = rsum - rl;
       g.d = rsum;
@@ -198,31 +282,22 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
             return v[ib[l]].z - v[jb[l]].z + box.relative_streaming_velocity(vec3{c.rx[b + l], c.ry[b + l], c.rz[b + l]}).z;
           })};
       g.vn = lanes::dot(vij, g.n);
-      real ai(0.0), aj(0.0);
-      lvec ut{real(0.0), real(0.0), real(0.0)};
+      lane_history h{};
+      if constexpr (tangential || spin) {  // (a law without either does not read the radii)
+        g.ai = lanes::gather<W>([&](int l) { return radius[ib[l]]; });
+        g.aj = lanes::gather<W>([&](int l) { return radius[jb[l]]; });
+      }
       if constexpr (tangential) {
-        ai = lanes::gather<W>([&](int l) { return radius[ib[l]]; });
-        aj = lanes::gather<W>([&](int l) { return radius[jb[l]]; });
-        const lvec wi{lanes::gather<W>([&](int l) { return w[ib[l]].x; }),
-                      lanes::gather<W>([&](int l) { return w[ib[l]].y; }),
-                      lanes::gather<W>([&](int l) { return w[ib[l]].z; })};
-        const lvec wj{lanes::gather<W>([&](int l) { return w[jb[l]].x; }),
-                      lanes::gather<W>([&](int l) { return w[jb[l]].y; }),
-                      lanes::gather<W>([&](int l) { return w[jb[l]].z; })};
-        g.vt = vij - g.vn * g.n - lanes::cross(ai * wi + aj * wj, g.n);
+        const lvec wi = gather_vec(w, ib), wj = gather_vec(w, jb);
+        g.vt = vij - g.vn * g.n - lanes::cross(g.ai * wi + g.aj * wj, g.n);
         if constexpr (SeparateStep) {
           // The drift velocities (and, under shear, the streaming of the mid-step separation).
           lvec cs{lanes::gather<W>([&](int l) { return vs[ib[l]].x - vs[jb[l]].x; }),
                   lanes::gather<W>([&](int l) { return vs[ib[l]].y - vs[jb[l]].y; }),
                   lanes::gather<W>([&](int l) { return vs[ib[l]].z - vs[jb[l]].z; })};
           if constexpr (Boundary::sheared) cs = cs + streaming(r - (0.5 * dt) * cs);
-          const lvec wsi{lanes::gather<W>([&](int l) { return ws[ib[l]].x; }),
-                         lanes::gather<W>([&](int l) { return ws[ib[l]].y; }),
-                         lanes::gather<W>([&](int l) { return ws[ib[l]].z; })};
-          const lvec wsj{lanes::gather<W>([&](int l) { return ws[jb[l]].x; }),
-                         lanes::gather<W>([&](int l) { return ws[jb[l]].y; }),
-                         lanes::gather<W>([&](int l) { return ws[jb[l]].z; })};
-          g.vt_step = cs - lanes::dot(cs, g.n) * g.n - lanes::cross(ai * wsi + aj * wsj, g.n);
+          const lvec wsi = gather_vec(ws, ib), wsj = gather_vec(ws, jb);
+          g.vt_step = cs - lanes::dot(cs, g.n) * g.n - lanes::cross(g.ai * wsi + g.aj * wsj, g.n);
         } else if constexpr (Boundary::sheared) {
           // The drift velocities are the ones above; only the streaming part changes: it is that
           // of the mid-step separation r − dt/2 (c_i − c_j).
@@ -234,14 +309,14 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
         } else {
           g.vt_step = g.vt;
         }
-        if constexpr (keep_records) {
-          const std::uint32_t* const kb = c.k + b;
-          ut = {lanes::gather<W>([&](int l) { return records[kb[l]].history().ut.x; }),
-                lanes::gather<W>([&](int l) { return records[kb[l]].history().ut.y; }),
-                lanes::gather<W>([&](int l) { return records[kb[l]].history().ut.z; })};
+        if constexpr (spin) {
+          g.wrel = wi - wj;
+          if constexpr (SeparateStep) g.wrel_step = gather_vec(ws, ib) - gather_vec(ws, jb);
+          else g.wrel_step = g.wrel;
         }
       }
-      const lanes::basic_force_pair<W> fp = Law::evaluate(prm, g, ut, dt_history);
+      if constexpr (has_state) gather_history<W, Law>(h, records.data(), c.k + b);
+      const pair_result<real> fp = Law::evaluate(prm, g, h, dt_history);
       const lvec f = fp.fn + fp.ft;
       lanes::store(f.x, c.fx + b), lanes::store(f.y, c.fy + b), lanes::store(f.z, c.fz + b);
       if constexpr (Sample) {
@@ -249,10 +324,9 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
         lanes::store(fp.ft.x, c.ftx + b), lanes::store(fp.ft.y, c.fty + b), lanes::store(fp.ft.z, c.ftz + b);
       }
       if constexpr (tangential) {
-        const lvec nxft = lanes::cross(g.n, fp.ft);  // (A.8): τ_i = −ℓ_i n × F_t, τ_j = −ℓ_j n × F_t
-        const real li = -Law::lever::arm(ai, g.delta), lj = -Law::lever::arm(aj, g.delta);
-        lanes::store(li * nxft.x, c.tix + b), lanes::store(li * nxft.y, c.tiy + b), lanes::store(li * nxft.z, c.tiz + b);
-        lanes::store(lj * nxft.x, c.tjx + b), lanes::store(lj * nxft.y, c.tjy + b), lanes::store(lj * nxft.z, c.tjz + b);
+        const lvec ti = fp.total_torque_i(g.n, extra), tj = fp.total_torque_j(g.n, extra);
+        lanes::store(ti.x, c.tix + b), lanes::store(ti.y, c.tiy + b), lanes::store(ti.z, c.tiz + b);
+        lanes::store(tj.x, c.tjx + b), lanes::store(tj.y, c.tjy + b), lanes::store(tj.z, c.tjz + b);
       }
       // The records of the live lanes, here rather than in pass C: their cache lines were just
       // read for the history.
@@ -260,7 +334,7 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
         const int live = std::min(W, pos - b);
         for (int l = 0; l < live; ++l) {
           auto& rec = records[c.k[b + l]];
-          if constexpr (tangential) rec.history().ut = {ut.x[l], ut.y[l], ut.z[l]};
+          if constexpr (has_state) scatter_history<W, Law>(h, l, rec.history());
           rec.touching = true;
           if constexpr (Record::tracked) {
             rec.age += dt;
@@ -288,8 +362,14 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
         T[j] += vec3{c.tjx[q], c.tjy[q], c.tjz[q]};
       }
       if constexpr (Sample) {
-        samples[c.k[q]] = {vec3{c.rx[q], c.ry[q], c.rz[q]}, vec3{c.fnx[q], c.fny[q], c.fnz[q]},
-                           vec3{c.ftx[q], c.fty[q], c.ftz[q]}};
+        auto& smp = samples[c.k[q]];
+        smp.r = {c.rx[q], c.ry[q], c.rz[q]};
+        smp.fn = {c.fnx[q], c.fny[q], c.fnz[q]};
+        smp.ft = {c.ftx[q], c.fty[q], c.ftz[q]};
+        if constexpr (tangential) {
+          smp.ti = {c.tix[q], c.tiy[q], c.tiz[q]};
+          smp.tj = {c.tjx[q], c.tjy[q], c.tjz[q]};
+        }
       }
     }
     F[cur] += fi;
@@ -334,7 +414,10 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
   return mo;
 }
 
-/// The batched loop at the native lane width of the translation unit.
+/// The batched loop at the native lane width of the translation unit, and (a baseline x86-64
+/// build) its copy compiled for AVX2 with 4 lanes: the two entry points detail/isa.hpp chooses
+/// between. Separate functions with the loop's own parameters, so that inside each the loop's
+/// state lives in registers (through a closure of references it was measured 3–5 % slower).
 template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 double batched_pairs_native(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
                             std::vector<contact_sample>& samples, const typename Law::params& prm,
@@ -343,11 +426,7 @@ double batched_pairs_native(particles& p, const neighbor::verlet_list& nl, std::
   return batched_pairs<lanes::width, Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
                                                                         shift, i_begin, i_end, F, T);
 }
-
 #if RHEODEM_LANES_DISPATCH
-/// The same loop compiled for AVX2, 4 lanes, in a translation unit built for the x86-64
-/// baseline: run where the CPU has AVX2 (lanes_kernel below). target("avx2") does not enable
-/// FMA, so this copy computes the same bits as the native one and the scalar loop.
 template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 [[gnu::target("avx2")]] double batched_pairs_avx2(particles& p, const neighbor::verlet_list& nl,
                                                   std::vector<Record>& records, std::vector<contact_sample>& samples,
@@ -361,44 +440,6 @@ template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary
 #endif
 }  // namespace loop_detail
 
-/// Which copy of the batched force loop runs: `native` (the lane width the code is compiled for:
-/// 2 in a baseline x86-64 build) or `avx2` (4 lanes; only in a baseline x86-64 build, chosen at
-/// start-up where the CPU has AVX2). Both give the same bits; tests and benchmarks may force one
-/// (forcing avx2 on a CPU without AVX2 would stop at an illegal instruction).
-enum class lanes_kernel { native, avx2 };
-inline lanes_kernel& batched_kernel() noexcept {
-  static lanes_kernel k = [] {
-#if RHEODEM_LANES_DISPATCH
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx2")) return lanes_kernel::avx2;
-#endif
-    return lanes_kernel::native;
-  }();
-  return k;
-}
-/// Whether this build has the AVX2 copy (a baseline x86-64 build with GCC or Clang).
-inline constexpr bool has_avx2_kernel = RHEODEM_LANES_DISPATCH;
-/// The lanes of the batched loop as it runs now, e.g. "avx2, 4 lanes" (benchmark reports).
-inline const char* batched_kernel_name() noexcept {
-#if RHEODEM_HAS_LANES
-  if (batched_kernel() == lanes_kernel::avx2) return "avx2, 4 lanes";
-  return lanes::width == 8 ? "native, 8 lanes" : lanes::width == 4 ? "native, 4 lanes" : "native, 2 lanes";
-#else
-  return "scalar";
-#endif
-}
-
-/// The same law with its lanes form hidden (the derived evaluate hides the base's overloads): the
-/// force loop then takes its scalar path. The reference the batched path is tested and
-/// benchmarked against.
-template <class Law>
-struct scalar_path : Law {
-  static force_pair evaluate(const typename Law::params& p, const geometry& g, typename Law::history& h,
-                             double dt) noexcept {
-    return Law::evaluate(p, g, h, dt);
-  }
-};
-
 /// Particle–particle forces, added to force_out / torque_out (arrays of p.size()). Commit: a time
 /// step's evaluation, or evaluate-only (see the header comment). SeparateStep: the history
 /// advances with step.velocity/omega (the drift velocities) rather than p.velocity/omega.
@@ -408,10 +449,16 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
                    std::vector<contact_sample>& samples, const typename Law::params& prm,
                    const Boundary& box, double dt, step_motion step, vec3* force_out, vec3* torque_out,
                    force_scratch& scratch) {
+  static_assert(contact_law<Law>, "the contact law does not satisfy the contract of contact/law.hpp");
   using loop_detail::branch;
   using loop_detail::listed_pair;
   constexpr bool keep_records = Record::stores;
   constexpr bool write_records = keep_records && Commit;
+  constexpr bool tangential = Law::has_tangential;
+  constexpr bool spin = law_detail::uses_spin<Law>();
+  [[maybe_unused]] constexpr bool extra = law_detail::extra_torques<Law>();
+  static_assert(!law_detail::reaches_beyond_contact<Law>() || keep_records,
+                "a law that reaches beyond contact needs contact records (their touching flag)");
   const double dt_history = Commit ? dt : 0.0;  // evaluate-only: the stored history as it is
   [[maybe_unused]] const vec3* const vs = step.velocity;
   [[maybe_unused]] const vec3* const ws = step.omega;
@@ -448,8 +495,11 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
         const vec3& r = pair.r;
         const double rsum = pair.rsum;
         const double r2 = norm2(r);
-        if (!pair.touching()) {
-          // A record not touching is the default record (scatter and this reset keep it so):
+        bool active;
+        if constexpr (keep_records) active = loop_detail::interacting<Law>(pair, records[k], prm, ai, radius[j]);
+        else active = pair.touching();
+        if (!active) {
+          // A record not interacting is the default record (scatter and this reset keep it so):
           // only a contact that has just ended needs clearing.
           if constexpr (write_records)
             if (records[k].touching) records[k] = Record{};
@@ -461,25 +511,27 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
         g.n = inv_r * r;
         g.delta = rsum - rl;
         g.d = rsum;
+        g.ai = ai;
+        g.aj = radius[j];
         const double mj = mass[j];
         g.meff = mi * mj / (mi + mj);
         const vec3 vij = vi - v[j] + box.relative_streaming_velocity(r);
         g.vn = dot(vij, g.n);
-        if constexpr (Law::has_tangential) {
+        if constexpr (tangential) {
           g.vt = vij - g.vn * g.n - cross(ai * wi + radius[j] * w[j], g.n);
-          if constexpr (SeparateStep) {
-            vec3 cs = vs[i] - vs[j];
-            if constexpr (Boundary::sheared) cs += box.relative_streaming_velocity(r - (0.5 * dt) * cs);
-            g.vt_step = cs - dot(cs, g.n) * g.n - cross(ai * ws[i] + radius[j] * ws[j], g.n);
-          } else if constexpr (Boundary::sheared) {
-            const vec3 dv = box.relative_streaming_velocity((0.5 * dt) * (vi - v[j]));
-            g.vt_step = g.vt - (dv - dot(dv, g.n) * g.n);
-          } else {
-            g.vt_step = g.vt;
-          }
+          if constexpr (SeparateStep)
+            g.vt_step = loop_detail::step_tangential<true>(box, r, g.n, dt, vs[i] - vs[j], ai * ws[i] + radius[j] * ws[j],
+                                                           g.vt, vi - v[j]);
+          else
+            g.vt_step = loop_detail::step_tangential<false>(box, r, g.n, dt, {}, {}, g.vt, vi - v[j]);
         }
-        typename Law::history scratch_history{};
-        auto& h = [&]() -> typename Law::history& {
+        if constexpr (spin) {
+          g.wrel = wi - w[j];
+          if constexpr (SeparateStep) g.wrel_step = ws[i] - ws[j];
+          else g.wrel_step = g.wrel;
+        }
+        typename Law::template history<double> scratch_history{};
+        auto& h = [&]() -> typename Law::template history<double>& {
           if constexpr (write_records) return records[k].history();
           else if constexpr (keep_records) return scratch_history = records[k].history();
           else return scratch_history;
@@ -495,25 +547,26 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
         const vec3 f = fp.fn + fp.ft;
         fi += f;
         F[j] -= f;
-        if constexpr (Law::has_tangential) {
-          const vec3 nxft = cross(g.n, fp.ft);  // (A.8): τ_i = −ℓ_i n × F_t, τ_j = −ℓ_j n × F_t
-          ti -= Law::lever::arm(ai, g.delta) * nxft;
-          T[j] -= Law::lever::arm(radius[j], g.delta) * nxft;
+        [[maybe_unused]] vec3 tqi{}, tqj{};
+        if constexpr (tangential) {
+          tqi = fp.total_torque_i(g.n, extra), tqj = fp.total_torque_j(g.n, extra);
+          ti += tqi;
+          T[j] += tqj;
         }
-        if constexpr (Sample) samples[k] = {r, fp.fn, fp.ft};
+        if constexpr (Sample) samples[k] = {r, fp.fn, fp.ft, tqi, tqj};
         mo = std::max(mo, g.delta / rsum);
       }
       F[i] += fi;
-      if constexpr (Law::has_tangential) T[i] += ti;
+      if constexpr (tangential) T[i] += ti;
     }
     return mo;
   };
 
-  // The batched path (lanes.hpp) where the law has a lanes form; else the scalar body.
+  // The batched path (lanes.hpp) where the law is vectorizable; else the scalar body.
   [[maybe_unused]] const lanes_kernel kernel = batched_kernel();
   auto run = [&](std::size_t b, std::size_t e, vec3* F, vec3* T) {
 #if RHEODEM_HAS_LANES
-    if constexpr (loop_detail::has_lanes<Law>) {
+    if constexpr (law_detail::vectorizable<Law>()) {
 #if RHEODEM_LANES_DISPATCH
       if (kernel == lanes_kernel::avx2)
         return loop_detail::batched_pairs_avx2<Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt,
@@ -550,98 +603,6 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
       }
     for (int t = 0; t < nt; ++t) max_ov = std::max(max_ov, scratch.max_overlap[t]);
   }
-  return max_ov;
-}
-
-/// Particle–wall forces for NW walls, added to force_out / torque_out; the force the particles
-/// exert on each wall is returned in wall_force. Commit and SeparateStep as for pair_forces.
-/// Returns the largest δ/(2a) seen.
-template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record, std::size_t NW>
-double wall_forces(particles& p, const std::array<boundary::plane_wall, NW>& walls,
-                   std::vector<std::array<Record, NW>>& records,
-                   std::vector<std::array<contact_sample, NW>>& samples, const Boundary& box,
-                   std::array<vec3, NW>& wall_force, double dt, step_motion step, vec3* force_out,
-                   vec3* torque_out) {
-  constexpr bool keep_records = Record::stores;
-  constexpr bool write_records = keep_records && Commit;
-  const double dt_history = Commit ? dt : 0.0;
-  const std::size_t n = p.size();
-  const int nt = std::min<int>(parallel::max_threads(), static_cast<int>(std::max<std::size_t>(n / 256, 1)));
-  // Per-thread partial wall forces over static blocks, summed in thread order (reproducible).
-  std::array<std::array<vec3, NW>, 64> partial{};
-  std::array<double, 64> partial_ov{};
-  const int nthreads = std::min(nt, 64);
-#pragma omp parallel num_threads(nthreads)
-  {
-    const int t = parallel::thread_id();
-    const int T = parallel::num_threads();
-    const std::size_t i_begin = n * t / T, i_end = n * (t + 1) / T;
-    double mo = 0;
-    for (std::size_t i = i_begin; i < i_end; ++i) {
-      const double ai = p.radius[i];
-      for (std::size_t w = 0; w < NW; ++w) {
-        const auto& wall = walls[w];
-        const double delta = ai - wall.gap(p.position[i]);
-        if (delta <= 0) {
-          if constexpr (write_records) records[i][w] = Record{};
-          if constexpr (Sample) samples[i][w] = {};
-          continue;
-        }
-        geometry g;
-        g.n = wall.normal();
-        g.delta = delta;
-        g.d = 2 * ai;
-        g.meff = p.mass[i];
-        vec3 vi = p.velocity[i];  // lab velocity of the particle minus the wall's
-        if constexpr (Boundary::sheared) vi += box.streaming_velocity(p.position[i].y);
-        const vec3 vij = vi - wall.velocity;
-        g.vn = dot(vij, g.n);
-        if constexpr (Law::has_tangential) {
-          g.vt = vij - g.vn * g.n - cross(ai * p.omega[i], g.n);
-          if constexpr (SeparateStep) {
-            // the drift velocity; under shear the streaming velocity at the mid-step height
-            vec3 cs = step.velocity[i];
-            if constexpr (Boundary::sheared) cs += box.streaming_velocity(p.position[i].y - 0.5 * dt * cs.y);
-            cs -= wall.velocity;
-            g.vt_step = cs - dot(cs, g.n) * g.n - cross(ai * step.omega[i], g.n);
-          } else if constexpr (Boundary::sheared) {
-            const vec3 dv = box.relative_streaming_velocity((0.5 * dt) * p.velocity[i]);
-            g.vt_step = g.vt - (dv - dot(dv, g.n) * g.n);
-          } else {
-            g.vt_step = g.vt;
-          }
-        }
-        typename Law::history scratch_history{};
-        auto& h = [&]() -> typename Law::history& {
-          if constexpr (write_records) return records[i][w].history();
-          else if constexpr (keep_records) return scratch_history = records[i][w].history();
-          else return scratch_history;
-        }();
-        const force_pair fp = Law::evaluate(wall.params, g, h, dt_history);
-        if constexpr (write_records) {
-          records[i][w].touching = true;
-          if constexpr (Record::tracked) {
-            records[i][w].age += dt;
-            records[i][w].stuck = fp.stuck;
-          }
-        }
-        const vec3 f = fp.fn + fp.ft;
-        force_out[i] += f;
-        if constexpr (Law::has_tangential) torque_out[i] -= Law::lever::arm(ai, 2 * delta) * cross(g.n, fp.ft);
-        partial[t][w] -= f;
-        // lever arm from the particle centre to the contact point, (a − δ) along −n
-        if constexpr (Sample) samples[i][w] = {(ai - delta) * g.n, fp.fn, fp.ft};
-        mo = std::max(mo, delta / (2 * ai));
-      }
-    }
-    partial_ov[t] = mo;
-  }
-  double max_ov = 0;
-  for (std::size_t w = 0; w < NW; ++w) {
-    wall_force[w] = {};
-    for (int t = 0; t < nthreads; ++t) wall_force[w] += partial[t][w];
-  }
-  for (int t = 0; t < nthreads; ++t) max_ov = std::max(max_ov, partial_ov[t]);
   return max_ov;
 }
 

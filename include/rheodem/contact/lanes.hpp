@@ -29,6 +29,8 @@
 #include <cmath>
 #include <cstdint>
 #include <utility>
+
+#include "rheodem/core/vec3.hpp"
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -240,26 +242,30 @@ RHEODEM_LANES_INLINE V<W> select(const basic_mask<W>& m, const V<W>& a, const V<
   return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
 }
 
-/// geometry (geometry.hpp) for W contacts.
-template <int W>
-struct basic_geometry {
-  V<W> n;
-  R<W> delta, d, meff, vn;
-  V<W> vt, vt_step;
-};
-/// force_pair for W contacts.
-template <int W>
-struct basic_force_pair {
-  V<W> fn, ft;
-  basic_mask<W> stuck;
-};
-
 // The native width's types.
 using real = basic_real<width>;
 using mask = basic_mask<width>;
 using vec = basic_vec<width>;
-using geometry = basic_geometry<width>;
-using force_pair = basic_force_pair<width>;
+
+/// v with every lane of every component negated.
+template <int W>
+RHEODEM_LANES_INLINE V<W> operator-(const V<W>& a) noexcept { return {-a.x, -a.y, -a.z}; }
+
+/// Lane l of a W-vector as a vec3 (for write-back), and W values from a lane-indexed source.
+template <int W>
+RHEODEM_LANES_INLINE vec3 lane(const V<W>& v, int l) noexcept { return {v.x[l], v.y[l], v.z[l]}; }
+template <int W>
+RHEODEM_LANES_INLINE double lane(const R<W>& v, int l) noexcept { return v[l]; }
+/// Fill `out` lane by lane from at(l), a vec3 or a double.
+template <int W, class At>
+RHEODEM_LANES_INLINE void load_lanes(V<W>& out, At&& at) noexcept {
+  out = {gather<W>([&](int l) { return at(l).x; }), gather<W>([&](int l) { return at(l).y; }),
+         gather<W>([&](int l) { return at(l).z; })};
+}
+template <int W, class At>
+RHEODEM_LANES_INLINE void load_lanes(R<W>& out, At&& at) noexcept {
+  out = gather<W>([&](int l) { return at(l); });
+}
 
 }  // namespace rheodem::contact::lanes
 

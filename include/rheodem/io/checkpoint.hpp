@@ -231,8 +231,7 @@ std::string layout_signature() {
   using L = typename Sim::law_type;
   using F = typename Sim::features_type;
   std::ostringstream os;
-  os << L::shape::name << (L::has_history ? "+friction" : "+frictionless") << (L::clips_attractive ? "+clip" : "")
-     << "/" << Sim::boundary_type::name << "/" << Sim::integrator_type::name << "/walls=" << F::walls
+  os << L::name << "/" << Sim::boundary_type::name << "/" << Sim::integrator_type::name << "/walls=" << F::walls
      << "/gravity=" << F::gravity << "/damping=" << F::external_damping << "/age=" << F::track_age;
   return os.str();
 }

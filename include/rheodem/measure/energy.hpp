@@ -48,18 +48,6 @@ struct energy_terms {
 
 namespace detail {
 
-template <class Law>
-double lever_arm(double a, double delta) {
-  if constexpr (requires { Law::lever::arm(a, delta); }) return Law::lever::arm(a, delta);
-  else return a;
-}
-
-/// Normal spring energy of an overlap δ (length scale d in f(δ/d)): the law's shape knows it.
-template <class Law>
-double normal_energy(double kn, double delta, double d) {
-  return Law::shape::normal_energy(kn, delta, d);
-}
-
 /// Powers at the end of the last sampled step.
 struct power_terms {
   double damping_normal = 0;  // Σ (F_n − F_el)·v_n ≤ 0
@@ -89,13 +77,13 @@ power_terms powers(const Sim& s) {
       const double delta = rsum - rl;
       const vec3 vij = p.velocity[i] - p.velocity[j] + s.box.relative_streaming_velocity(smp.r);
       const double vn = dot(vij, nrm);
-      const double fel = Law::shape::factor(delta, rsum) * s.contact.kn * delta;
+      const double fel = Law::normal_elastic_force(s.contact, delta, rsum);
       out.elastic_normal += fel * vn;
       out.damping_normal += (dot(smp.fn, nrm) - fel) * vn;
-      if constexpr (Law::has_tangential) {
-        const vec3 spin = lever_arm<Law>(p.radius[i], delta) * p.omega[i] + lever_arm<Law>(p.radius[j], delta) * p.omega[j];
-        out.tangential += dot(smp.ft, vij - cross(spin, nrm));
-      }
+      // the tangential force and the torques (the law's levers, rolling resistance, ...) on both
+      // bodies: F_t · v_ij + τ_i · ω_i + τ_j · ω_j
+      if constexpr (Law::has_tangential)
+        out.tangential += dot(smp.ft, vij) + dot(smp.ti, p.omega[i]) + dot(smp.tj, p.omega[j]);
       if constexpr (Sim::boundary_type::sheared) syx += smp.r.y * (smp.fn.x + smp.ft.x);
     }
     if constexpr (Sim::n_walls > 0) {
@@ -109,11 +97,10 @@ power_terms powers(const Sim& s) {
         if constexpr (Sim::boundary_type::sheared) vi += s.box.streaming_velocity(p.position[i].y);
         const vec3 vrel = vi - wall.velocity;
         const double vn = dot(vrel, nrm);
-        const double fel = Law::shape::factor(delta, 2 * p.radius[i]) * wall.params.kn * delta;
+        const double fel = Law::normal_elastic_force(wall.params, delta, 2 * p.radius[i]);
         out.elastic_normal += fel * vn;
         out.damping_normal += (dot(smp.fn, nrm) - fel) * vn;
-        if constexpr (Law::has_tangential)
-          out.tangential += dot(smp.ft, vrel - cross(lever_arm<Law>(p.radius[i], 2 * delta) * p.omega[i], nrm));
+        if constexpr (Law::has_tangential) out.tangential += dot(smp.ft, vrel) + dot(smp.ti, p.omega[i]);
       }
     }
   }
@@ -143,22 +130,32 @@ energy_terms energy(const Sim& s) {
         const std::uint32_t j = s.nlist.partner[k];
         const vec3 r = p.position[i] - (p.position[j] + s.box.image_shift(s.nlist.image[k]));
         const double rsum = p.radius[i] + p.radius[j], delta = rsum - norm(r);
-        if (!(delta > 0)) continue;
-        e.elastic_normal += detail::normal_energy<Law>(s.contact.kn, delta, rsum);
-        if constexpr (Law::has_history)
-          if (k < s.records.size())
-            e.elastic_tangential += 0.5 * Law::shape::factor(delta, rsum) * s.contact.kt * norm2(s.records[k].history().ut);
+        bool active = delta > 0;
+        if constexpr (Sim::record::stores)
+          active = active || (k < s.records.size() && s.records[k].touching);  // laws that reach beyond contact
+        if (!active) continue;
+        e.elastic_normal += Law::normal_energy(s.contact, delta, rsum);
+        if constexpr (Sim::record::stores)
+          if (k < s.records.size()) {
+            contact::geometry g{};
+            g.n = (1.0 / norm(r)) * r, g.delta = delta, g.d = rsum, g.ai = p.radius[i], g.aj = p.radius[j];
+            e.elastic_tangential += Law::history_energy(s.contact, g, s.records[k].history());
+          }
       }
     if constexpr (Sim::n_walls > 0)
       for (std::size_t w = 0; w < Sim::n_walls; ++w) {
         const auto& wall = s.walls[w];
         const double delta = p.radius[i] - wall.gap(p.position[i]);
-        if (!(delta > 0)) continue;
-        e.elastic_normal += detail::normal_energy<Law>(wall.params.kn, delta, 2 * p.radius[i]);
-        if constexpr (Law::has_history)
-          if (i < s.wall_records.size())
-            e.elastic_tangential += 0.5 * Law::shape::factor(delta, 2 * p.radius[i]) * wall.params.kt *
-                                    norm2(s.wall_records[i][w].history().ut);
+        bool active = delta > 0;
+        if constexpr (Sim::record::stores) active = active || (i < s.wall_records.size() && s.wall_records[i][w].touching);
+        if (!active) continue;
+        e.elastic_normal += Law::normal_energy(wall.params, delta, 2 * p.radius[i]);
+        if constexpr (Sim::record::stores)
+          if (i < s.wall_records.size()) {
+            contact::geometry g{};
+            g.n = wall.normal(), g.delta = delta, g.d = 2 * p.radius[i], g.ai = p.radius[i], g.aj = contact::wall_radius;
+            e.elastic_tangential += Law::history_energy(wall.params, g, s.wall_records[i][w].history());
+          }
       }
   }
   return e;

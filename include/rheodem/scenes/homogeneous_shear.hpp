@@ -41,17 +41,16 @@ struct homogeneous_shear_params {
   }
 };
 
-/// Contact parameters of the scene for a particle of unit diameter and mass.
+/// Contact parameters of the scene for a particle of unit diameter and mass: the law's parameters
+/// for the normal stiffness k_n of k*, restitution e at the impact speed γ̇ d (the scale of the
+/// relative speeds in the flow; Hertz: e is set there), friction μ_p, k_t = 2/7 k_n, γ_t = 0.
 template <class Law>
 typename Law::params homogeneous_shear_contact(const homogeneous_shear_params& p) {
-  typename Law::params c;
-  c.kn = units::kn_from_kstar(p.kstar, units::unit_sphere_density, 1.0, p.gdot);
-  c.kt = contact::default_kt(c.kn);
-  c.reference_speed = p.gdot;  // γ̇ d: the scale of the relative speeds in the flow (Hertz: e is set there)
-  c.gamma_n = Law::shape::gamma_n_for_restitution(p.e, c.kn, 0.5, 1.0, c.reference_speed);
-  c.gamma_t = 0;
-  c.mu = p.mu;
-  return c;
+  static_assert(requires { Law::from_stiffness(1.0, 1.0, 1.0, 1.0, 1.0, 1.0); },
+                "the homogeneous-shear scene states its contacts by stiffness, restitution and friction: the law "
+                "needs from_stiffness(kn, e, mu, meff, d, speed)");
+  return Law::from_stiffness(units::kn_from_kstar(p.kstar, units::unit_sphere_density, 1.0, p.gdot), p.e, p.mu, 0.5,
+                             1.0, p.gdot);
 }
 
 /// Random peculiar velocities of temperature p.initial_temperature (γ̇ d)² with zero mean, a pure
