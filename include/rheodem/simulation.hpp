@@ -169,8 +169,20 @@ public:
     return Integrator::order >= 4 ? 1.1 : 2.0;
   }
 
+  /// How far beyond contact the law interacts between the largest particles (0 for contact-only
+  /// laws): the neighbour list's reach.
+  double law_reach() const {
+    if constexpr (contact::law_detail::reaches_beyond_contact<Law>()) {
+      const double a = parts.max_radius();
+      return a > 0 ? Law::range(contact, a, a) : 0.0;
+    } else {
+      return 0.0;
+    }
+  }
+
   /// Rebuild the neighbour list now: wrap positions, sort spatially, carry the history across.
   void rebuild() {
+    nlist.reach = law_reach();
     neighbor::pair_history_table<record> table;
     if constexpr (record::stores) table.gather(parts, nlist, records);
     for (std::size_t i = 0; i < parts.size(); ++i) box.wrap(parts.position[i], parts.velocity[i]);
@@ -298,7 +310,7 @@ private:
         std::ostringstream os;
         os << "in (0, " << stability_limit() / omega << "] (the " << Integrator::name
            << " stability bound omega*dt <= " << stability_limit()
-           << " for kn = " << contact.kn << "; set force_dt to override)";
+           << " for the contact stiffness " << kmax << "; set force_dt to override)";
         throw domain_error("dt", dt, os.str());
       }
     }

@@ -124,9 +124,13 @@ void check_lanes_equal_scalar() {
         CHECK(same(vec3{out.ft.x[l], out.ft.y[l], out.ft.z[l]}, ref.ft, s, 1e-13));
         if constexpr (Law::has_tangential) {
           CHECK(same(vec3{hl.ut.x[l], hl.ut.y[l], hl.ut.z[l]}, h[l].ut, norm(h[l].ut) + 1e-12, 1e-12));
-          const double ts = norm(ref.torque_i) + norm(ref.torque_j) + 1e-300;
-          CHECK(same(vec3{out.torque_i.x[l], out.torque_i.y[l], out.torque_i.z[l]}, ref.torque_i, ts, 1e-13));
-          CHECK(same(vec3{out.torque_j.x[l], out.torque_j.y[l], out.torque_j.z[l]}, ref.torque_j, ts, 1e-13));
+          CHECK(same(out.lever_i[l], ref.lever_i, ref.lever_i, 1e-15));
+          CHECK(same(out.lever_j[l], ref.lever_j, ref.lever_j, 1e-15));
+          const vec3 ti = ref.total_torque_i(g[l].n, false), tj = ref.total_torque_j(g[l].n, false);
+          const auto tli = out.total_torque_i(gl.n, false), tlj = out.total_torque_j(gl.n, false);
+          const double ts = norm(ti) + norm(tj) + 1e-300;
+          CHECK(same(vec3{tli.x[l], tli.y[l], tli.z[l]}, ti, ts, 1e-13));
+          CHECK(same(vec3{tlj.x[l], tlj.y[l], tlj.z[l]}, tj, ts, 1e-13));
           CHECK(bool(out.stuck[l]) == ref.stuck);
           (ref.stuck ? stuck_seen : sliding_seen) += 1;
         }

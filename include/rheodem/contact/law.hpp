@@ -14,8 +14,10 @@
 //                                  forces and torques on both bodies (the tangential force's lever
 //                                  arms, and with extra_torques pure torques), the history advanced
 //                                  over a step of dt (dt = 0: evaluate-only, the history as stored);
-//   normal_energy, normal_elastic_force, history_energy
-//                                  for the energy audit (measure/energy.hpp);
+//   normal_energy(params, geometry), normal_elastic_force(params, geometry), history_energy
+//                                  for the energy audit (measure/energy.hpp): the potential of the
+//                                  conservative normal force, that force, the energy stored in the
+//                                  history (springs) — geometry with δ, d, a_i, a_j set;
 //   collision_time(params, meff, d), max_stiffness(params, d, max overlap fraction)
 //                                  for dt = t_c/N, the order parameter's t* and the stability check;
 // and optionally
@@ -36,6 +38,7 @@
 
 #include <concepts>
 #include <limits>
+#include <string>
 #include <type_traits>
 
 #include "rheodem/contact/lanes.hpp"
@@ -159,12 +162,19 @@ concept contact_law =
       p.validate("contact");
       q.for_each_field([](const char*, double&) {});
       h.reverse();
-      { L::normal_energy(p, x, x) } -> std::convertible_to<double>;
-      { L::normal_elastic_force(p, x, x) } -> std::convertible_to<double>;
+      { L::normal_energy(p, g) } -> std::convertible_to<double>;
+      { L::normal_elastic_force(p, g) } -> std::convertible_to<double>;
       { L::history_energy(p, g, h) } -> std::convertible_to<double>;
       { L::collision_time(p, x, x) } -> std::convertible_to<double>;
       { L::max_stiffness(p, x, x) } -> std::convertible_to<double>;
     };
+
+/// A law's full name (its `name`, or `full_name()` for a composite such as with_rolling<Law>).
+template <class L>
+std::string law_name() {
+  if constexpr (requires { L::full_name(); }) return L::full_name();
+  else return L::name;
+}
 
 /// +∞: a wall's radius in pair_geometry::aj.
 inline constexpr double wall_radius = std::numeric_limits<double>::infinity();

@@ -247,11 +247,11 @@ struct spring_dashpot {
 
   // ---- what the rest of the library asks of a law ----
   /// Normal spring energy of an overlap δ (length scale d in f(δ/d)), and the elastic normal force.
-  static double normal_energy(const params& p, double delta, double d) noexcept {
-    return Shape::normal_energy(p.kn, delta, d);
+  static double normal_energy(const params& p, const geometry& g) noexcept {
+    return Shape::normal_energy(p.kn, g.delta, g.d);
   }
-  static double normal_elastic_force(const params& p, double delta, double d) noexcept {
-    return Shape::factor(delta, d) * p.kn * delta;
+  static double normal_elastic_force(const params& p, const geometry& g) noexcept {
+    return Shape::factor(g.delta, g.d) * p.kn * g.delta;
   }
   /// The tangential spring's energy ½ f k_t |u_t|² (not a potential of the tangential force when f
   /// varies or u_t is rotated: measure/energy.hpp).

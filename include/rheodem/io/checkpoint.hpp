@@ -231,7 +231,7 @@ std::string layout_signature() {
   using L = typename Sim::law_type;
   using F = typename Sim::features_type;
   std::ostringstream os;
-  os << L::name << "/" << Sim::boundary_type::name << "/" << Sim::integrator_type::name << "/walls=" << F::walls
+  os << contact::law_name<L>() << "/" << Sim::boundary_type::name << "/" << Sim::integrator_type::name << "/walls=" << F::walls
      << "/gravity=" << F::gravity << "/damping=" << F::external_damping << "/age=" << F::track_age;
   return os.str();
 }
@@ -570,6 +570,7 @@ void decode_checkpoint(std::span<const std::byte> image, Sim& sim, checkpoint_ex
   // criterion compares against (cutoff and y-centre are the ones the original build derived from
   // the same radii, skin and box).
   out.nlist.skin = skin;
+  out.nlist.reach = out.law_reach();
   if (!x_build.empty())
     out.nlist.restore({std::move(x_build), t_build, out.nlist.cutoff_max(out.parts), 0.5 * (out.box.lo.y + out.box.hi.y)});
   out.nlist.offsets = std::move(offsets);

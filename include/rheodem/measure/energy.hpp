@@ -77,7 +77,9 @@ power_terms powers(const Sim& s) {
       const double delta = rsum - rl;
       const vec3 vij = p.velocity[i] - p.velocity[j] + s.box.relative_streaming_velocity(smp.r);
       const double vn = dot(vij, nrm);
-      const double fel = Law::normal_elastic_force(s.contact, delta, rsum);
+      contact::geometry g{};
+      g.n = nrm, g.delta = delta, g.d = rsum, g.ai = p.radius[i], g.aj = p.radius[j];
+      const double fel = Law::normal_elastic_force(s.contact, g);
       out.elastic_normal += fel * vn;
       out.damping_normal += (dot(smp.fn, nrm) - fel) * vn;
       // the tangential force and the torques (the law's levers, rolling resistance, ...) on both
@@ -91,13 +93,15 @@ power_terms powers(const Sim& s) {
         const auto& smp = s.wall_samples[i][w];
         const auto& wall = s.walls[w];
         const double delta = p.radius[i] - wall.gap(p.position[i]);
-        if (!(delta > 0)) continue;
+        if (norm2(smp.fn) == 0 && norm2(smp.ft) == 0) continue;  // not interacting at the evaluation
         const vec3 nrm = wall.normal();
         vec3 vi = p.velocity[i];
         if constexpr (Sim::boundary_type::sheared) vi += s.box.streaming_velocity(p.position[i].y);
         const vec3 vrel = vi - wall.velocity;
         const double vn = dot(vrel, nrm);
-        const double fel = Law::normal_elastic_force(wall.params, delta, 2 * p.radius[i]);
+        contact::geometry g{};
+        g.n = nrm, g.delta = delta, g.d = 2 * p.radius[i], g.ai = p.radius[i], g.aj = contact::wall_radius;
+        const double fel = Law::normal_elastic_force(wall.params, g);
         out.elastic_normal += fel * vn;
         out.damping_normal += (dot(smp.fn, nrm) - fel) * vn;
         if constexpr (Law::has_tangential) out.tangential += dot(smp.ft, vrel) + dot(smp.ti, p.omega[i]);
@@ -134,13 +138,11 @@ energy_terms energy(const Sim& s) {
         if constexpr (Sim::record::stores)
           active = active || (k < s.records.size() && s.records[k].touching);  // laws that reach beyond contact
         if (!active) continue;
-        e.elastic_normal += Law::normal_energy(s.contact, delta, rsum);
+        contact::geometry g{};
+        g.n = (1.0 / norm(r)) * r, g.delta = delta, g.d = rsum, g.ai = p.radius[i], g.aj = p.radius[j];
+        e.elastic_normal += Law::normal_energy(s.contact, g);
         if constexpr (Sim::record::stores)
-          if (k < s.records.size()) {
-            contact::geometry g{};
-            g.n = (1.0 / norm(r)) * r, g.delta = delta, g.d = rsum, g.ai = p.radius[i], g.aj = p.radius[j];
-            e.elastic_tangential += Law::history_energy(s.contact, g, s.records[k].history());
-          }
+          if (k < s.records.size()) e.elastic_tangential += Law::history_energy(s.contact, g, s.records[k].history());
       }
     if constexpr (Sim::n_walls > 0)
       for (std::size_t w = 0; w < Sim::n_walls; ++w) {
@@ -149,13 +151,12 @@ energy_terms energy(const Sim& s) {
         bool active = delta > 0;
         if constexpr (Sim::record::stores) active = active || (i < s.wall_records.size() && s.wall_records[i][w].touching);
         if (!active) continue;
-        e.elastic_normal += Law::normal_energy(wall.params, delta, 2 * p.radius[i]);
+        contact::geometry g{};
+        g.n = wall.normal(), g.delta = delta, g.d = 2 * p.radius[i], g.ai = p.radius[i], g.aj = contact::wall_radius;
+        e.elastic_normal += Law::normal_energy(wall.params, g);
         if constexpr (Sim::record::stores)
-          if (i < s.wall_records.size()) {
-            contact::geometry g{};
-            g.n = wall.normal(), g.delta = delta, g.d = 2 * p.radius[i], g.ai = p.radius[i], g.aj = contact::wall_radius;
+          if (i < s.wall_records.size())
             e.elastic_tangential += Law::history_energy(wall.params, g, s.wall_records[i][w].history());
-          }
       }
   }
   return e;

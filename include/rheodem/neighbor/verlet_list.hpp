@@ -4,7 +4,7 @@
 // Each entry stores the partner j and the periodic image of j it refers to, so the force loop
 // computes r_ij = x_i − (x_j + shift(image)) with no branches and no minimum-image search. The
 // list is CSR: the partners of i are partner[offsets[i] .. offsets[i+1]). Listed pairs are those
-// with |r_ij| < a_i + a_j + skin at build time.
+// with |r_ij| < a_i + a_j + reach + skin at build time (reach: how far beyond contact the law acts).
 //
 // Rebuild criterion: a pair not listed (|r0| ≥ a_i + a_j + skin) can touch only after the two
 // particles have moved by a total of `skin` relative to each other. Each particle's displacement
@@ -29,6 +29,9 @@ namespace rheodem::neighbor {
 class verlet_list {
 public:
   double skin = 0.3;  // in units of length (particle diameters)
+  /// How far beyond contact the law interacts (contact/law.hpp, range()): listed pairs are those
+  /// within a_i + a_j + reach + skin. Set by the simulation from its law; 0 for contact-only laws.
+  double reach = 0;
   /// Largest |image| along an axis that a listed pair may have (the force loop tabulates the
   /// shifts of images −2..2; wrapped positions never need more than ±1, ±2 along a sheared x).
   static constexpr int max_image = 2;
@@ -42,7 +45,7 @@ public:
   std::size_t size() const noexcept { return partner.size(); }
   std::size_t particle_count() const noexcept { return offsets.empty() ? 0 : offsets.size() - 1; }
 
-  double cutoff_max(const particles& p) const { return 2 * p.max_radius() + skin; }
+  double cutoff_max(const particles& p) const { return 2 * p.max_radius() + reach + skin; }
 
   /// Lay out the grid and bin the (already wrapped) particles; also used for spatial sorting.
   template <class Boundary>
@@ -185,7 +188,7 @@ public:
             if constexpr (Boundary::sheared) r.x -= s.sy * b.y_image_x_offset();
             if (Boundary::periodic[0]) { s.sx = nearest_image(r.x / L.x); }
             r = xi - (p.position[j] + b.image_shift(s));
-            const double rc = ai + p.radius[j] + skin;
+            const double rc = ai + p.radius[j] + reach + skin;
             if (norm2(r) < rc * rc) f(j, s);
           }
         }

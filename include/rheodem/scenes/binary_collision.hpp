@@ -54,6 +54,9 @@ struct binary_collision_result {
   // NaN for a head-on collision (vt = 0); the analytic value only for the linear law
   double tangential_restitution = std::numeric_limits<double>::quiet_NaN();
   double tangential_restitution_analytic = std::numeric_limits<double>::quiet_NaN();
+  // adhesive laws: the largest tensile normal force during the contact, and (3/2) π w R*
+  double pull_off_force = 0;
+  double pull_off_force_analytic = std::numeric_limits<double>::quiet_NaN();
   double gamma_n = 0, dt = 0;
   std::uint64_t steps = 0;
 };
@@ -69,35 +72,31 @@ inline double tangential_restitution_linear(double kn, double kt, double gamma_n
   return std::min(stuck, sliding);
 }
 
+/// The collision with any law of the contract, its parameters given (contact.reference_speed,
+/// where the law has one, is the speed at which its collision time is quoted). dt = t_c/N with
+/// t_c the law's collision time; restitution_analytic = in.e is what the caller expects (the
+/// spring–dashpot laws set γ_n from it); the contact ends when the centres are farther apart
+/// than d + the law's range (adhesive laws hold a contact beyond touching). For laws with
+/// pull_off_force(params, a_i, a_j), the largest tensile normal force during the contact is
+/// reported with it.
 template <class Law, class Integrator>
-binary_collision_result binary_collision(const binary_collision_params& in) {
-  rheodem::detail::require_positive("kn", in.kn);
-  rheodem::detail::require_half_open("e", in.e, 0.0, 1.0);
+binary_collision_result binary_collision(const binary_collision_params& in, const typename Law::params& contact) {
   rheodem::detail::require_positive("vn", in.vn);
   rheodem::detail::require_non_negative("vt", in.vt);
-  rheodem::detail::require_non_negative("mu", in.mu);
   rheodem::detail::require_closed("dt_fraction", in.dt_fraction, 2.0, 1e7);
-  using shape = typename Law::shape;
+  rheodem::detail::require_positive("d", in.d);
+  rheodem::detail::require_positive("m", in.m);
   const double meff = 0.5 * in.m, a = 0.5 * in.d;
   binary_collision_result out;
-  // γ_n from e at the impact speed, and the contact time there (A.9–A.10; Hertz: by integration)
-  out.gamma_n = shape::gamma_n_for_restitution(in.e, in.kn, meff, in.d, in.vn);
-  out.contact_time_analytic = shape::collision_time(in.kn, out.gamma_n, meff, in.d, in.vn);
-  if constexpr (shape::constant_stiffness && Law::has_tangential)
-    if (in.vt > 0)
-      out.tangential_restitution_analytic = tangential_restitution_linear(
-          in.kn, contact::default_kt(in.kn), out.gamma_n, meff, in.mu, in.e, in.vn, in.vt);
+  out.contact_time_analytic = Law::collision_time(contact, meff, in.d);
   out.restitution_analytic = in.e;
   out.dt = out.contact_time_analytic / in.dt_fraction;
+  if constexpr (requires { Law::pull_off_force(contact, a, a); }) out.pull_off_force_analytic = Law::pull_off_force(contact, a, a);
 
   using box_t = boundary::orthogonal_box<false, false, false>;
   simulation<Law, box_t, Integrator, features<0, false, false, false>> s;
   s.box = box_t({-4 * in.d, -4 * in.d, -2 * in.d}, {4 * in.d, 4 * in.d, 2 * in.d});
-  s.contact.kn = in.kn;
-  s.contact.kt = contact::default_kt(in.kn);
-  s.contact.gamma_n = out.gamma_n;
-  s.contact.mu = in.mu;
-  s.contact.reference_speed = in.vn;
+  s.contact = contact;
   s.dt = out.dt;
   // Start with a gap of a quarter diameter along x, placed so that first touch happens at a
   // known instant between steps, and offset along y so that the line of centres is the x axis
@@ -108,6 +107,7 @@ binary_collision_result binary_collision(const binary_collision_params& in) {
   s.parts.add({-x0, -y0, 0}, a, in.m, {+0.5 * in.vn, +0.5 * in.vt, 0});
   s.parts.add({+x0, +y0, 0}, a, in.m, {-0.5 * in.vn, -0.5 * in.vt, 0});
   s.initialize();
+  const double reach = in.d + s.law_reach();  // the interaction ends beyond this distance
   // r = x_0 − x_1 (along the normal of sphere 0), v = v_0 − v_1
   struct relative {
     vec3 r, v, w;  // separation, velocity, a(ω_0 + ω_1)
@@ -119,31 +119,58 @@ binary_collision_result binary_collision(const binary_collision_params& in) {
                     p.radius[i] * p.omega[i] + p.radius[j] * p.omega[j]};
   };
   bool touched = false;
-  // the free flight to first touch, then at most 50 contact times
+  double tensile = 0;
   const std::uint64_t max_steps = static_cast<std::uint64_t>(t_touch / out.dt + 50 * in.dt_fraction + 1e4);
   while (s.step < max_steps) {
     s.advance();
-    if (norm(rel().r) < in.d) touched = true;
-    if (touched && norm(rel().r) > in.d) {
+    const relative q = rel();
+    const double dist = norm(q.r);
+    if (dist < in.d) touched = true;
+    if (touched) {  // the normal force on sphere 0 along its normal: negative when tensile
+      const std::size_t i = s.parts.id[0] == 0 ? 0 : 1;
+      tensile = std::max(tensile, -dot(s.parts.force[i], (1.0 / dist) * q.r));
+    }
+    if (touched && dist > reach) {
       // one free step after separation: extrapolate the last-touch instant
       s.advance();
-      const relative q = rel();
-      const double dist = norm(q.r);
-      const vec3 n = (1.0 / dist) * q.r;
-      const double vn_after = dot(q.v, n);  // > 0: separating
+      const relative f = rel();
+      const double d2 = norm(f.r);
+      const vec3 n = (1.0 / d2) * f.r;
+      const double vn_after = dot(f.v, n);  // > 0: separating
       out.restitution = vn_after / in.vn;
-      out.contact_time = (s.time - (dist - in.d) / vn_after) - t_touch;
+      out.contact_time = (s.time - (d2 - reach) / vn_after) - t_touch;
       if (in.vt > 0) {
-        const vec3 vt_after = q.v - vn_after * n - cross(q.w, n);
+        const vec3 vt_after = f.v - vn_after * n - cross(f.w, n);
         vec3 t = vec3{0, 1, 0} - n.y * n;
         t *= 1.0 / norm(t);
         out.tangential_restitution = -dot(vt_after, t) / in.vt;
       }
+      out.pull_off_force = tensile;
       out.steps = s.step;
       return out;
     }
   }
-  throw convergence_error("binary_collision: the spheres did not separate");
+  throw convergence_error("binary_collision: the spheres did not separate (an adhesive contact at too low a speed?)");
+}
+
+/// The collision with a law stated by stiffness, restitution and friction (the spring–dashpot
+/// laws: Law::from_stiffness; γ_n from e at the impact speed vn), k_t = 2/7 k_n, γ_t = 0.
+template <class Law, class Integrator>
+binary_collision_result binary_collision(const binary_collision_params& in) {
+  rheodem::detail::require_positive("kn", in.kn);
+  rheodem::detail::require_half_open("e", in.e, 0.0, 1.0);
+  rheodem::detail::require_positive("vn", in.vn);
+  rheodem::detail::require_non_negative("mu", in.mu);
+  const double meff = 0.5 * in.m;
+  const typename Law::params c = Law::from_stiffness(in.kn, in.e, in.mu, meff, in.d, in.vn);
+  binary_collision_result out = binary_collision<Law, Integrator>(in, c);
+  if constexpr (requires { c.gamma_n; }) out.gamma_n = c.gamma_n;
+  if constexpr (requires { Law::shape::constant_stiffness; })
+    if constexpr (Law::shape::constant_stiffness && Law::has_tangential)
+      if (in.vt > 0)
+        out.tangential_restitution_analytic =
+            tangential_restitution_linear(in.kn, c.kt, c.gamma_n, meff, in.mu, in.e, in.vn, in.vt);
+  return out;
 }
 
 }  // namespace rheodem::scenes
