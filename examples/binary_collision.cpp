@@ -1,31 +1,48 @@
-// binary_collision — a head-on or oblique collision of two equal spheres:
-//   binary_collision --contact linear|hertz --e E --kn K --dt-fraction N --integrator NAME [--vn V]
-//                    [--vt V --mu MU] [--json]
+// binary_collision — a head-on or oblique collision of two equal spheres, with any of the
+// library's contact laws:
+//   binary_collision --contact linear|hertz|hertz-mindlin|jkr|rolling --e E --kn K --dt-fraction N
+//                    --integrator NAME [--vn V] [--vt V --mu MU] [law flags] [--json]
 // Prints restitution, restitution_analytic, contact_time, contact_time_analytic, steps, and with
 // --vt > 0 tangential_restitution (β_t = −v_t'·t̂/|v_t| of the contact points: +1 for an elastic
 // contact that stays stuck, −1 for a frictionless one) and, for the linear law,
-// tangential_restitution_analytic (Walton's stuck/sliding estimate, scenes/binary_collision.hpp).
+// tangential_restitution_analytic (Walton's stuck/sliding estimate, scenes/binary_collision.hpp);
+// with --contact jkr, pull_off_force (the largest tensile force) and pull_off_force_analytic
+// ((3/2) π w R*).
+// Law flags: linear, hertz, rolling: --kn (k_t = 2/7 k_n, γ_n from --e); rolling adds --k-roll,
+// --gamma-roll, --mu-roll; hertz-mindlin: --youngs E, --poisson NU (γ from --e, Tsuji's form);
+// jkr: --youngs E, --poisson NU, --adhesion W (work of adhesion), --gamma-n G (normal damping
+// rate; --e is not used: e follows from the damping and the adhesion).
+#include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "cli.hpp"
 #include "integrator_dispatch.hpp"
+#include "rheodem/contact/hertz_mindlin_material.hpp"
+#include "rheodem/contact/jkr.hpp"
+#include "rheodem/contact/rolling_resistance.hpp"
 #include "rheodem/io/json.hpp"
 #include "rheodem/scenes/binary_collision.hpp"
 
 int main(int argc, char** argv) {
   using namespace rheodem;
   cli::parser args(argc, argv,
-                   "usage: binary_collision [--contact linear|hertz] [--e E in (0,1]] [--kn K > 0] "
-                   "[--dt-fraction N >= 2] [--integrator velocity_verlet|leapfrog|gear|symplectic_euler] "
-                   "[--vn V > 0, 1] [--vt V >= 0, 0] [--mu MU >= 0, 0.5] [--d D > 0] [--m M > 0] [--json]\n"
+                   "usage: binary_collision [--contact linear|hertz|hertz-mindlin|jkr|rolling] [--e E in (0,1]] "
+                   "[--kn K > 0] [--dt-fraction N >= 2] [--integrator velocity_verlet|leapfrog|gear|symplectic_euler] "
+                   "[--vn V > 0, 1] [--vt V >= 0, 0] [--mu MU >= 0, 0.5] [--d D > 0] [--m M > 0] "
+                   "[--youngs E > 0, 2e6] [--poisson NU in [-1,0.5), 0.3] [--adhesion W >= 0, 0] [--gamma-n G >= 0, 0] "
+                   "[--k-roll K >= 0, 0.1 kn] [--gamma-roll G >= 0, 0] [--mu-roll M >= 0, 0.05] [--json]\n"
                    "Two equal spheres meet with normal approach speed vn and tangential contact-point speed vt.\n"
                    "Reports the normal restitution and contact time against (A.9)-(A.10) / Hertz, and with\n"
                    "--vt > 0 the tangential restitution beta_t = -v_t'.t/|v_t| (+1: elastic and stuck,\n"
-                   "-1: frictionless), k_t = 2/7 k_n, gamma_t = 0.");
+                   "-1: frictionless). linear, hertz, rolling: k_t = 2/7 k_n, gamma_t = 0. hertz-mindlin:\n"
+                   "Hertz-Mindlin from Young's modulus and Poisson's ratio (identical materials), damping from e.\n"
+                   "jkr: JKR adhesion with work of adhesion W; reports the pull-off force against (3/2) pi W R*.");
   args.flag("--contact").flag("--e").flag("--kn").flag("--dt-fraction").flag("--integrator")
-      .flag("--vn").flag("--vt").flag("--mu").flag("--d").flag("--m").option("--json");
+      .flag("--vn").flag("--vt").flag("--mu").flag("--d").flag("--m").flag("--youngs").flag("--poisson")
+      .flag("--adhesion").flag("--gamma-n").flag("--k-roll").flag("--gamma-roll").flag("--mu-roll").option("--json");
   args.parse();
-  const auto contact = args.get_string("--contact", "linear", cli::contact_names);
+  const auto contact = args.get_string("--contact", "linear", {"linear", "hertz", "hertz-mindlin", "jkr", "rolling"});
   const auto integrator = args.get_string("--integrator", "velocity_verlet", cli::integrator_names);
   scenes::binary_collision_params p;
   p.e = args.get_double("--e", 0.7, 0.0, 1.0, true, false);
@@ -36,10 +53,47 @@ int main(int argc, char** argv) {
   p.mu = args.get_double("--mu", 0.5, 0.0, 1e3);
   p.d = args.get_double("--d", 1.0, 0.0, 1e6, true, false);
   p.m = args.get_double("--m", 1.0, 0.0, 1e12, true, false);
+  const double youngs = args.get_double("--youngs", 2e6, 0.0, 1e18, true, false);
+  const double poisson = args.get_double("--poisson", 0.3, -1.0, 0.5, false, true);
+  const double adhesion = args.get_double("--adhesion", 0.0, 0.0, 1e12);
+  const double gamma_n = args.get_double("--gamma-n", 0.0, 0.0, 1e12);
+  const double k_roll = args.get_double("--k-roll", 0.1 * p.kn, 0.0, 1e18);
+  const double gamma_roll = args.get_double("--gamma-roll", 0.0, 0.0, 1e12);
+  const double mu_roll = args.get_double("--mu-roll", 0.05, 0.0, 1e3);
   try {
-    const auto r = cli::dispatch(contact, integrator, [&]<class Law, class Integrator>() {
-      return scenes::binary_collision<Law, Integrator>(p);
-    });
+    scenes::binary_collision_result r;
+    if (contact == "linear" || contact == "hertz") {
+      r = cli::dispatch(contact, integrator, [&]<class Law, class Integrator>() {
+        return scenes::binary_collision<Law, Integrator>(p);
+      });
+    } else if (contact == "rolling") {
+      using law = contact::with_rolling<contact::linear_spring_dashpot>;
+      law::params c = law::from_stiffness(p.kn, p.e, p.mu, 0.5 * p.m, p.d, p.vn);
+      c.k_roll = k_roll, c.gamma_roll = gamma_roll, c.mu_roll = mu_roll;
+      r = cli::dispatch_integrator<law>(integrator, [&]<class Law, class Integrator>() {
+        return scenes::binary_collision<Law, Integrator>(p, c);
+      });
+    } else if (contact == "hertz-mindlin") {
+      auto c = contact::hertz_mindlin_params::from_materials(youngs, poisson, youngs, poisson, p.e, p.mu);
+      c.reference_speed = p.vn;
+      r = cli::dispatch_integrator<contact::hertz_mindlin_material>(integrator, [&]<class Law, class Integrator>() {
+        return scenes::binary_collision<Law, Integrator>(p, c);
+      });
+    } else {  // jkr
+      const auto m = contact::hertz_mindlin_params::from_materials(youngs, poisson, youngs, poisson, 1.0, p.mu);
+      contact::jkr_params c;
+      c.E_star = m.E_star;
+      c.w = adhesion;
+      c.gamma_n = gamma_n;
+      c.kt = contact::default_kt(p.kn);
+      c.mu = p.mu;
+      c.reference_speed = p.vn;
+      scenes::binary_collision_params q = p;
+      q.e = std::numeric_limits<double>::quiet_NaN();  // no stated restitution
+      r = cli::dispatch_integrator<contact::jkr>(integrator, [&]<class Law, class Integrator>() {
+        return scenes::binary_collision<Law, Integrator>(q, c);
+      });
+    }
     if (args.has("--json")) {
       io::json_writer j(std::cout);
       j.begin_object()
@@ -52,6 +106,8 @@ int main(int argc, char** argv) {
       if (p.vt > 0)
         j.value("tangential_restitution", r.tangential_restitution)
             .value("tangential_restitution_analytic", r.tangential_restitution_analytic);
+      if (contact == "jkr")
+        j.value("pull_off_force", r.pull_off_force).value("pull_off_force_analytic", r.pull_off_force_analytic);
       j.value("gamma_n", r.gamma_n).value("dt", r.dt).value("steps", static_cast<long long>(r.steps)).end_object();
     } else {
       std::cout << "restitution " << r.restitution << " (analytic " << r.restitution_analytic << ")\n"
@@ -60,6 +116,8 @@ int main(int argc, char** argv) {
       if (p.vt > 0)
         std::cout << "tangential restitution " << r.tangential_restitution << " (analytic "
                   << r.tangential_restitution_analytic << ")\n";
+      if (contact == "jkr")
+        std::cout << "pull-off force " << r.pull_off_force << " (analytic " << r.pull_off_force_analytic << ")\n";
     }
   } catch (const rheodem::error& e) {
     std::cerr << "error: " << e.what() << '\n';
