@@ -5,6 +5,15 @@
 //       [--contact linear|hertz] [--integrator NAME] [--threads N] [--dt-fraction N]
 //       [--sample-every N] [--slabs N] [--profile FILE] [--series FILE] [--vtk FILE] [--dump FILE] [--json]
 //       [--checkpoint FILE --checkpoint-every STEPS] [--resume FILE]
+//       [--pressure P [--pressure-relaxation T]] [--oscillate AMPLITUDE:FREQUENCY]
+//
+// --pressure P: the box height follows the target σ_yy = P (scenes/pressure_control.hpp; --nu is
+// then only the initial packing); reports solid_fraction(_err) and inertial_number(_err), which
+// every run reports too. --oscillate γ0:ω: oscillatory shear γ(t) = γ0 sin(ω t) (ω the angular
+// frequency, in units of the scene's γ̇); --warmup and --strain are then times in 1/γ̇, and the
+// run reports strain_amplitude (the largest |γ| seen) and the first-harmonic moduli
+// storage_modulus G' = (2/(γ0 T)) ∫ τ sin ωt dt and loss_modulus G'' = (2/(γ0 T)) ∫ τ cos ωt dt
+// over the averaging window (whole cycles advised).
 //
 // --checkpoint writes the complete run state (simulation, contact history, integrator state,
 // averages) every STEPS steps and at the end, atomically; --resume continues the run described by
@@ -33,10 +42,12 @@
 #include "rheodem/io/lammps_dump.hpp"
 #include "rheodem/io/measure_json.hpp"
 #include "rheodem/io/vtk.hpp"
+#include "rheodem/measure/oscillation.hpp"
 #include "rheodem/measure/sampler.hpp"
 #include "rheodem/measure/time_average.hpp"
 #include "rheodem/run.hpp"
 #include "rheodem/scenes/homogeneous_shear.hpp"
+#include "rheodem/scenes/pressure_control.hpp"
 
 namespace {
 
@@ -52,6 +63,13 @@ struct options {
   std::string checkpoint_file, resume_file;
   std::uint64_t checkpoint_every = 0;
   bool json = false;
+  double pressure = 0, pressure_relaxation = 1;  // > 0: pressure-controlled
+  double amplitude = 0, omega = 0;               // > 0: oscillatory shear
+};
+
+/// The protocol of a run, saved with its checkpoints (a resumed run must use the same one).
+struct protocol {
+  double pressure = 0, pressure_relaxation = 1, amplitude = 0, omega = 0;
 };
 
 template <class Law, class Integrator>
@@ -65,11 +83,16 @@ struct shear_run {
   std::uint64_t warmup_steps = 0, production_steps = 0;
   std::uint64_t step0 = 0;      // sim.step at the start of production
   double stepping_seconds = 0;  // wall time of the time-stepping loops (packing excluded)
+  protocol proto;
+  measure::first_harmonic response;  // oscillatory shear: G', G'' and the strain amplitude
 
   explicit shear_run(const options& o) {
     scene = o.scene;
+    proto = {o.pressure, o.pressure_relaxation, o.amplitude, o.omega};
+    if (proto.omega > 0) response = measure::first_harmonic(proto.amplitude, proto.omega);
     if (o.resume_file.empty()) {
       scenes::setup_homogeneous_shear(sim, o.scene, &packing);
+      if (proto.omega > 0) sim.box.oscillate(proto.amplitude, proto.omega, sim.dt);
       sim.initialize();
     } else {
       resume(o.resume_file, o.scene);
@@ -91,6 +114,8 @@ struct shear_run {
     x.put("avg.samples", averages.sample_count());
     x.put("packing", packing);
     x.put("scene", scene);
+    x.put("protocol", proto);
+    x.put("oscillation.response", response);
     io::save_checkpoint(file, sim, x);
   }
   /// Continue from a checkpoint; the flags must describe the same scene as the checkpoint's.
@@ -111,6 +136,20 @@ struct shear_run {
     });
     averages.sample_count() = x.get<std::size_t>("avg.samples");
     packing = x.get<packing_report>("packing");
+    const auto saved_protocol = x.get<protocol>("protocol");
+    cli::require_resumed_flag("--pressure", saved_protocol.pressure, proto.pressure);
+    cli::require_resumed_flag("--pressure-relaxation", saved_protocol.pressure_relaxation, proto.pressure_relaxation);
+    cli::require_resumed_flag("--oscillate amplitude", saved_protocol.amplitude, proto.amplitude);
+    cli::require_resumed_flag("--oscillate frequency", saved_protocol.omega, proto.omega);
+    response = x.get<measure::first_harmonic>("oscillation.response");
+  }
+  bool pressure_controlled() const noexcept { return proto.pressure > 0; }
+  bool oscillating() const noexcept { return proto.omega > 0; }
+  /// Height control at every sample (warm-up and production alike).
+  void control(const measure::snapshot& snap, std::uint64_t sample_every) {
+    if (!pressure_controlled()) return;
+    const scenes::pressure_control pc{proto.pressure, proto.pressure_relaxation};
+    pc.update(sim, snap.box.stress.total()(1, 1), static_cast<double>(sample_every) * sim.dt);
   }
 
   /// Run whatever is left of both phases (a resumed run continues from sim.step).
@@ -126,8 +165,14 @@ struct shear_run {
     });
     // periodic checkpoints (observers run after the step's samples have been taken)
     auto checkpoint = every(checkpoint_file.empty() ? 0 : checkpoint_every, [&](const sim_t&) { save(checkpoint_file); });
-    if (sim.step < warmup_steps)
-      stepping_seconds += run(sim, warmup_steps - sim.step, progress, checkpoint).wall_seconds;
+    if (sim.step < warmup_steps) {
+      if (pressure_controlled()) {  // the height already follows the target during the warm-up
+        auto steer = rheodem::sample_every(sample_every, [&](const sim_t& s) { control(sampler(s), sample_every); });
+        stepping_seconds += run(sim, warmup_steps - sim.step, steer, progress, checkpoint).wall_seconds;
+      } else {
+        stepping_seconds += run(sim, warmup_steps - sim.step, progress, checkpoint).wall_seconds;
+      }
+    }
     if (sim.step == warmup_steps) step0 = sim.step;
     if (sim.step < total_steps()) {
       auto sample = sample_every_steps(sample_every);
@@ -138,7 +183,12 @@ struct shear_run {
 
 private:
   auto sample_every_steps(std::uint64_t n) {
-    return rheodem::sample_every(n, [this](const sim_t& s) { averages.add(sampler(s)); });
+    return rheodem::sample_every(n, [this, n](const sim_t& s) {
+      const measure::snapshot& snap = sampler(s);
+      averages.add(snap);
+      if (oscillating()) response.add(s.box.clock, measure::shear_stress(snap.box.stress.total()), s.box.strain);
+      control(snap, n);
+    });
   }
 };
 
@@ -169,6 +219,19 @@ void report(const Run& r, const options& o) {
         .value("t_star", r.sampler.t_star())
         .value("packing_max_overlap", r.packing.max_overlap);
     io::write_measurements(j, a);
+    // ν (set by the packing, or measured in a pressure-controlled box) and I = γ̇ d sqrt(ρ_s/σ_yy)
+    const auto nu = a.solid_fraction();
+    const auto syy = a.stress(measure::part::total)[1];
+    const auto I = scenes::inertial_number(o.scene.gdot, 1.0, units::unit_sphere_density, syy.value, syy.error);
+    j.value("solid_fraction", nu.value).value("solid_fraction_err", nu.error);
+    j.value("inertial_number", I.value).value("inertial_number_err", I.error);
+    if (r.pressure_controlled())
+      j.value("pressure_target", r.proto.pressure).value("pressure_relaxation", r.proto.pressure_relaxation);
+    if (r.oscillating()) {
+      j.begin_object("oscillation").value("amplitude", r.proto.amplitude).value("frequency", r.proto.omega).end_object();
+      j.value("strain_amplitude", r.response.strain_max);
+      j.value("storage_modulus", r.response.storage_modulus()).value("loss_modulus", r.response.loss_modulus());
+    }
     io::write_steady_state(j, a);
     j.value("wall_seconds", r.stepping_seconds).value("particle_steps_per_second", pss).end_object();
   } else {
@@ -227,7 +290,8 @@ int main(int argc, char** argv) {
                    "[--contact linear|hertz] [--integrator velocity_verlet|leapfrog|gear|symplectic_euler] "
                    "[--threads N, 1] [--dt-fraction N in [2,1e7], 50] [--sample-every N >= 1, 10] [--slabs N, 1] "
                    "[--profile FILE.csv] [--series FILE.csv] [--vtk FILE.vtk] [--dump FILE.dump] [--json] "
-                   "[--checkpoint FILE --checkpoint-every STEPS] [--resume FILE]\n"
+                   "[--checkpoint FILE --checkpoint-every STEPS] [--resume FILE] "
+                   "[--pressure P > 0 [--pressure-relaxation T > 0, 1]] [--oscillate AMPLITUDE:FREQUENCY]\n"
                    "Lees-Edwards homogeneous shear at shear rate 1 (stresses in m gdot^2/d). Runs W strain units\n"
                    "of warm-up, then averages over S strain units, sampling every N steps. The defaults (the\n"
                    "thesis scene: 3100 particles, k* = 1e5, dt = t_c/50, at nu = 0.6, 7 strain units) take\n"
@@ -235,11 +299,15 @@ int main(int argc, char** argv) {
                    "time series, --vtk / --dump the final configuration (ParaView / LAMMPS). --checkpoint\n"
                    "saves the whole run every STEPS steps and at the end; --resume FILE continues the run given\n"
                    "by the other flags from that checkpoint (resuming a run to S/2 with --strain S gives the\n"
-                   "JSON of an uninterrupted run to S).");
+                   "JSON of an uninterrupted run to S). --pressure P: the box height follows the target normal\n"
+                   "stress sigma_yy = P over the relaxation time T (in 1/gdot); --nu is then the initial packing.\n"
+                   "--oscillate G0:W: oscillatory shear strain G0 sin(W t), W the angular frequency; --warmup and\n"
+                   "--strain are then times. Every run reports solid_fraction and inertial_number.");
   args.flag("--nu").flag("--mu").flag("--e").flag("--kstar").flag("--box").flag("--strain").flag("--warmup")
       .flag("--seed").flag("--contact").flag("--integrator").flag("--threads").flag("--dt-fraction")
       .flag("--sample-every").flag("--slabs").flag("--profile").flag("--series").flag("--vtk").flag("--dump")
-      .flag("--checkpoint").flag("--checkpoint-every").flag("--resume").option("--json");
+      .flag("--checkpoint").flag("--checkpoint-every").flag("--resume").flag("--pressure").flag("--pressure-relaxation")
+      .flag("--oscillate").option("--json");
   args.parse();
   options o;
   o.scene.nu = args.get_double("--nu", 0.6, 0.0, 0.66, true, true);
@@ -264,6 +332,21 @@ int main(int argc, char** argv) {
   o.checkpoint_every = static_cast<std::uint64_t>(args.get_int("--checkpoint-every", 0, 0, 1ll << 40));
   o.resume_file = args.get_string("--resume", "");
   if (o.checkpoint_every > 0 && o.checkpoint_file.empty()) args.fail("--checkpoint-every needs --checkpoint FILE");
+  o.pressure = args.get_double("--pressure", 0.0, 0.0, 1e15, true, false);
+  if (args.has("--pressure-relaxation") && o.pressure == 0) args.fail("--pressure-relaxation needs --pressure P");
+  o.pressure_relaxation = args.get_double("--pressure-relaxation", 1.0, 0.0, 1e9, true, false);
+  if (const auto osc = args.get_string("--oscillate", ""); !osc.empty()) {
+    const auto colon = osc.find(':');
+    double a = -1, w = -1;
+    try {
+      if (colon != std::string::npos) a = std::stod(osc.substr(0, colon)), w = std::stod(osc.substr(colon + 1));
+    } catch (...) {
+    }
+    if (!(a > 0 && a < 1e6 && w > 0 && w < 1e9))
+      args.fail("--oscillate = '" + osc + "': must be AMPLITUDE:FREQUENCY with AMPLITUDE in (0, 1e6) and FREQUENCY in (0, 1e9)");
+    if (o.pressure > 0) args.fail("--oscillate and --pressure: choose one protocol");
+    o.amplitude = a, o.omega = w;
+  }
   // Default one thread: the force loop scales, but on a shared or small machine OpenMP barriers in
   // the per-step particle loops can cost far more than they save (measured: 80x slower with 2
   // threads on a loaded 2-core machine at N = 393). Ask for threads explicitly.

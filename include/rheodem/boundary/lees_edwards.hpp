@@ -10,6 +10,10 @@
 //
 // For a pair, the lab relative velocity is c_i − c_j + γ̇ r_ij,y x̂ whatever the image, so the
 // force loop needs only `relative_streaming_velocity(r_ij)`.
+//
+// Two protocols on top of steady shear: oscillatory shear γ(t) = γ0 sin ω t (oscillate()), and a
+// box whose height follows a target normal stress (scale_height(), driven by
+// scenes::pressure_control).
 // The offset is kept continuous between neighbour-list rebuilds (so stored images stay valid) and
 // folded back into [−L_x/2, L_x/2) at each rebuild.
 #pragma once
@@ -25,14 +29,19 @@ namespace rheodem::boundary {
 
 struct lees_edwards {
   static constexpr std::array<bool, 3> periodic{true, true, true};
-  static constexpr bool sheared = true;
+  static constexpr bool sheared = true;  // a streaming field: particles carry peculiar velocities
   static constexpr const char* name = "lees_edwards";
 
   vec3 lo{0, 0, 0};
   vec3 hi{1, 1, 1};
-  double gdot = 0;    // shear rate γ̇ = du_x/dy
+  double gdot = 0;    // shear rate γ̇ = du_x/dy (oscillating: the mean rate over the coming step)
   double offset = 0;  // x-shift of the upper y-image, continuous between rebuilds
-  double strain = 0;  // accumulated γ̇ t
+  double strain = 0;  // accumulated strain γ (oscillating: γ0 sin ω t)
+  // Oscillatory shear γ(t) = γ0 sin(ω t) (the granular LAOS protocol), when omega > 0; clock is
+  // the time since the oscillation started.
+  double amplitude = 0, omega = 0, clock = 0;
+  // The strain and height at the last neighbour rebuild: the reference of the rebuild criterion.
+  double strain_at_build = 0, height_at_build = 0;
 
   lees_edwards() = default;
   lees_edwards(const vec3& lo_, const vec3& hi_, double shear_rate)
@@ -48,6 +57,12 @@ struct lees_edwards {
   double y_centre() const noexcept { return 0.5 * (lo.y + hi.y); }
   /// The streaming (mean) velocity at height y.
   vec3 streaming_velocity(double y) const noexcept { return {gdot * (y - y_centre()), 0, 0}; }
+  /// ∇u of the streaming field (u_i = L_ij (x_j − x_c,j)): simple shear, L_xy = γ̇.
+  mat3 velocity_gradient() const noexcept {
+    mat3 L;
+    L(0, 1) = gdot;
+    return L;
+  }
 
   vec3 image_shift(pair_image s) const noexcept {
     const vec3 L = length();
@@ -66,18 +81,79 @@ struct lees_edwards {
     for (int a = 0; a < 3; ++a)
       if (x[a] >= hi[a]) x[a] = lo[a];
   }
+
+  /// Start an oscillation γ(t) = γ0 sin(ω t) from strain 0 (dt: the time step, for the mean rate
+  /// over the first step).
+  void oscillate(double gamma0, double w, double dt) {
+    detail::require_positive("oscillation amplitude", gamma0);
+    detail::require_positive("oscillation frequency", w);
+    detail::require_positive("dt", dt);
+    amplitude = gamma0;
+    omega = w;
+    clock = 0;
+    strain = 0;
+    gdot = gamma0 * std::sin(w * dt) / dt;
+  }
+
   void advance(double dt) noexcept {
-    offset += gdot * length().y * dt;
-    strain += gdot * dt;
+    if (omega > 0) {
+      // the offset follows γ(t) exactly; gdot becomes the mean rate of the next step, the rate the
+      // next drift moves the particles with (so they and the images stay consistent)
+      clock += dt;
+      const double g = amplitude * std::sin(omega * clock);
+      offset += (g - strain) * length().y;
+      strain = g;
+      gdot = (amplitude * std::sin(omega * (clock + dt)) - g) / dt;
+    } else {
+      offset += gdot * length().y * dt;
+      strain += gdot * dt;
+    }
   }
   /// Fold the offset into [−L_x/2, L_x/2) before a neighbour build: then every pair vector
   /// x_i − x_j − s_y·offset lies within 1.5 L_x, so the images of listed pairs have |s_x| ≤ 1
   /// (the force loop tabulates the image shifts). Between rebuilds the offset grows on
-  /// continuously and the stored images stay valid.
+  /// continuously and the stored images stay valid. Also records the reference state of the
+  /// rebuild criterion.
   void on_rebuild() noexcept {
     const double Lx = length().x;
     offset -= Lx * std::floor(offset / Lx + 0.5);
+    strain_at_build = strain;
+    height_at_build = length().y;
   }
+
+  /// The rebuild criterion's view of the box (neighbor/verlet_list.hpp). The displacement of the
+  /// affine map since the last rebuild for a point that was at x0 then: the shear's
+  /// Δγ (y0 − y_c) x̂ and the height's (f − 1)(y0 − y_c) ŷ, f = L_y/L_y,build.
+  vec3 affine_displacement(const vec3& x0) const noexcept {
+    const double y = x0.y - y_centre();
+    return {(strain - strain_at_build) * y, (height_ratio() - 1) * y, 0};
+  }
+  /// The largest change of a pair vector of length `cutoff` by that map alone.
+  double pair_deformation(double cutoff) const noexcept {
+    return (std::abs(strain - strain_at_build) + std::abs(height_ratio() - 1)) * cutoff;
+  }
+
+  /// Scale the box height by f about its centre, and with it the particles' heights (affinely)
+  /// and the Lees–Edwards offset (so that the strain is kept): the pressure-controlled box.
+  template <class Particles>
+  void scale_height(double f, Particles& p) {
+    if (!(f > 0) || !std::isfinite(f)) throw domain_error("height scale factor", f, "> 0 and finite");
+    const double yc = y_centre(), h = 0.5 * length().y * f;
+    for (auto& x : p.position) x.y = yc + f * (x.y - yc);
+    lo.y = yc - h;
+    hi.y = yc + h;
+    offset *= f;
+  }
+
+  /// Every state variable with its name (checkpoints).
+  template <class F> void for_each_field(F&& f) {
+    f("lo", lo); f("hi", hi); f("gdot", gdot); f("offset", offset); f("strain", strain);
+    f("amplitude", amplitude); f("omega", omega); f("clock", clock);
+    f("strain_at_build", strain_at_build); f("height_at_build", height_at_build);
+  }
+
+private:
+  double height_ratio() const noexcept { return height_at_build > 0 ? length().y / height_at_build : 1.0; }
 };
 
 }  // namespace rheodem::boundary

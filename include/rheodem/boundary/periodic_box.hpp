@@ -55,6 +55,13 @@ struct orthogonal_box {
   }
   void advance(double /*dt*/) noexcept {}
   void on_rebuild() noexcept {}
+  /// No streaming field: ∇u = 0.
+  static constexpr mat3 velocity_gradient() noexcept { return {}; }
+  /// No streaming field and no deformation: nothing for the rebuild criterion.
+  static constexpr vec3 affine_displacement(const vec3&) noexcept { return {}; }
+  static constexpr double pair_deformation(double) noexcept { return 0; }
+  /// Every state variable with its name (checkpoints).
+  template <class F> void for_each_field(F&& f) { f("lo", lo); f("hi", hi); }
 };
 
 /// Fully periodic box (homogeneous systems without shear).

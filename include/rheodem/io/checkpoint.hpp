@@ -9,8 +9,9 @@
 //     (verlet_list::needs_rebuild) depends on the build positions;
 //   - the contact history keyed by particle ids (simulation::history_table(): law history, age,
 //     stuck), and the per-particle wall records;
-//   - the boundary state (box; Lees–Edwards rate, offset, strain), the walls (position, velocity,
-//     parameters), gravity, external damping, the contact parameters;
+//   - the boundary state (every field the boundary lists: box; Lees–Edwards rate, offset, strain,
+//     oscillation, rebuild reference), the walls (position, velocity, parameters), gravity,
+//     external damping, the contact parameters (every field the law's parameters list);
 //   - dt, time, step, the guard settings (overlap_limit, guard_every, displacement_limit, force_dt),
 //     and the integrator's state arrays
 //     (Integrator::for_each_array: Gear's scaled derivatives, leapfrog's half-step velocities);
@@ -46,8 +47,9 @@
 
 namespace rheodem::io {
 
-// Version 2: the contact parameters carry reference_speed (Hertz's reference impact speed) and
-// the guard settings displacement_limit. Older files are refused with a clear message.
+// Version 2: the contact parameters and the boundary state are written field by field as the
+// law and the boundary list them (reference_speed and the oscillation/rebuild fields are new), and
+// the guard settings include displacement_limit. Older files are refused with a clear message.
 inline constexpr std::uint32_t checkpoint_version = 2;
 inline constexpr char checkpoint_magic[8] = {'R', 'H', 'D', 'M', 'C', 'K', 'P', 'T'};
 inline constexpr std::size_t checkpoint_header_size = 32;
@@ -306,8 +308,8 @@ std::vector<std::byte> encode_checkpoint(const Sim& sim, const checkpoint_extras
   w.end_section(s);
 
   s = w.begin_section("BOX_");
-  w.value(sim.box.lo); w.value(sim.box.hi);
-  if constexpr (Sim::boundary_type::sheared) { w.value(sim.box.gdot); w.value(sim.box.offset); w.value(sim.box.strain); }
+  // every state variable the boundary lists (for_each_field), in its order
+  const_cast<typename Sim::boundary_type&>(sim.box).for_each_field([&](const char*, const auto& v) { w.value(v); });
   w.end_section(s);
 
   s = w.begin_section("WALL");
@@ -456,13 +458,11 @@ void decode_checkpoint(std::span<const std::byte> image, Sim& sim, checkpoint_ex
   r.end_section(end, "PARM");
 
   end = r.section("BOX_");
-  out.box.lo = r.value<vec3>("box lo");
-  out.box.hi = r.value<vec3>("box hi");
-  if constexpr (Sim::boundary_type::sheared) {
-    out.box.gdot = r.value<double>("shear rate");
-    out.box.offset = r.value<double>("Lees-Edwards offset");
-    out.box.strain = r.value<double>("strain");
-  }
+  out.box.for_each_field([&](const char* name, auto& v) {
+    v = r.value<std::remove_cvref_t<decltype(v)>>(name);
+    if constexpr (std::is_same_v<std::remove_cvref_t<decltype(v)>, double>)
+      if (!std::isfinite(v)) invalid(std::string("box ") + name + " must be finite");
+  });
   r.end_section(end, "BOX_");
   for (int a = 0; a < 3; ++a)
     if (!(std::isfinite(out.box.lo[a]) && std::isfinite(out.box.hi[a]) && out.box.hi[a] > out.box.lo[a]))
@@ -572,7 +572,7 @@ void decode_checkpoint(std::span<const std::byte> image, Sim& sim, checkpoint_ex
   out.nlist.skin = skin;
   out.nlist.reach = out.law_reach();
   if (!x_build.empty())
-    out.nlist.restore({std::move(x_build), t_build, out.nlist.cutoff_max(out.parts), 0.5 * (out.box.lo.y + out.box.hi.y)});
+    out.nlist.restore({std::move(x_build), t_build, out.nlist.cutoff_max(out.parts)});
   out.nlist.offsets = std::move(offsets);
   out.nlist.partner = std::move(partner);
   out.nlist.image = std::move(image_);

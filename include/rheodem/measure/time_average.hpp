@@ -48,7 +48,7 @@ struct tensor_estimate {
 /// Scalar series kept per sample.
 enum class quantity : std::size_t {
   pressure, shear_stress, temperature, rotational_temperature, coordination, contacts, enduring,
-  count_
+  solid_fraction, count_
 };
 
 class time_average {
@@ -70,6 +70,7 @@ public:
     push(quantity::coordination, b.coordination());
     push(quantity::contacts, b.contacts);
     push(quantity::enduring, b.enduring);
+    push(quantity::solid_fraction, b.solid_fraction());
     if (profile_.size() != s.slab.size()) profile_.assign(s.slab.size(), region_state{});
     for (std::size_t k = 0; k < s.slab.size(); ++k) profile_[k] += s.slab[k];
     ++n_;
@@ -94,6 +95,8 @@ public:
   estimate temperature() const { return mean(quantity::temperature); }
   estimate rotational_temperature() const { return mean(quantity::rotational_temperature); }
   estimate coordination() const { return mean(quantity::coordination); }
+  /// ν = solid volume / region volume (it varies in a pressure-controlled box).
+  estimate solid_fraction() const { return mean(quantity::solid_fraction); }
   /// ρ = Σ Z_s / Σ Z over all samples (4.1).
   estimate order_parameter() const { return ratio_of_means(series(quantity::enduring), series(quantity::contacts)); }
   /// μ_eff = τ̄ / σ̄_yy.

@@ -8,9 +8,10 @@
 //
 // Rebuild criterion: a pair not listed (|r0| ≥ a_i + a_j + skin) can touch only after the two
 // particles have moved by a total of `skin` relative to each other. Each particle's displacement
-// since the build is measured with the streaming part removed (Lees–Edwards: the affine motion
-// γ̇ τ (y0 − y_c) x̂), and the affine deformation of the pair vector itself adds at most
-// γ̇ τ |r0|; so we rebuild when 2 max|d_i| + γ̇ τ (cutoff_max) > skin.
+// since the build is measured with the box's affine motion removed (Lees–Edwards: Δγ (y0 − y_c) x̂
+// of the shear, and the y-scaling of a pressure-controlled height), and the affine deformation of
+// the pair vector itself adds at most Δγ |r0| (and |f − 1| |r0|); so we rebuild when
+// 2 max|d_i| + (deformation) · cutoff_max > skin. The boundary supplies both terms.
 #pragma once
 
 #include <algorithm>
@@ -103,7 +104,6 @@ public:
       std::copy(thread_image_[t].begin(), thread_image_[t].end(), image.begin() + offsets[i_begin]);
     }
     x_build_ = p.position;
-    y_centre_ = 0.5 * (b.lo.y + b.hi.y);
     time_build_ = time;
     cutoff_ = cutoff_max(p);
     ++builds;
@@ -113,35 +113,34 @@ public:
   struct build_state {
     std::vector<vec3> positions;  // particle positions at the last build
     double time = 0;              // simulation time of the last build
-    double cutoff = 0;            // largest pair cutoff a_i + a_j + skin at the last build
-    double y_centre = 0;          // box centre in y at the last build (Lees–Edwards streaming)
+    double cutoff = 0;            // largest pair cutoff a_i + a_j + reach + skin at the last build
   };
-  build_state state() const { return {x_build_, time_build_, cutoff_, y_centre_}; }
+  build_state state() const { return {x_build_, time_build_, cutoff_}; }
   /// Restore a saved build state (the lists offsets/partner/image are public and restored directly).
   void restore(build_state s) {
     x_build_ = std::move(s.positions);
     time_build_ = s.time;
     cutoff_ = s.cutoff;
-    y_centre_ = s.y_centre;
   }
   const std::vector<vec3>& build_positions() const noexcept { return x_build_; }
   double build_time() const noexcept { return time_build_; }
 
-  /// True once some unlisted pair could have come into contact (see the header comment).
+  /// True once some unlisted pair could have come into contact (see the header comment). The
+  /// boundary gives the affine map since the last rebuild (its on_rebuild() recorded the
+  /// reference): the displacement it alone would cause, which is removed from the particles',
+  /// and the change of a pair vector it causes, which is added (shear, a changing box height).
   template <class Boundary>
-  bool needs_rebuild(const particles& p, const Boundary& b, double time) const {
+  bool needs_rebuild(const particles& p, const Boundary& b, double /*time*/) const {
     if (x_build_.size() != p.size()) return true;
-    const double tau = time - time_build_;
-    const double shear = Boundary::sheared ? std::abs(b.shear_rate()) * tau : 0.0;
     double dmax2 = 0;
     const std::size_t n = p.size();
 #pragma omp parallel for reduction(max : dmax2) schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       vec3 d = p.position[i] - x_build_[i];
-      if constexpr (Boundary::sheared) d.x -= b.shear_rate() * tau * (x_build_[i].y - y_centre_);
+      if constexpr (Boundary::sheared) d -= b.affine_displacement(x_build_[i]);
       dmax2 = std::max(dmax2, norm2(d));
     }
-    return 2 * std::sqrt(dmax2) + shear * cutoff_ > skin;
+    return 2 * std::sqrt(dmax2) + b.pair_deformation(cutoff_) > skin;
   }
 
   /// Visit every j > i within a_i + a_j + skin of i (any image), with the image of j.
@@ -236,7 +235,6 @@ private:
   std::vector<std::vector<std::uint32_t>> thread_partner_;  // per-thread build buffers (reused)
   std::vector<std::vector<pair_image>> thread_image_;
   std::vector<vec3> x_build_;
-  double y_centre_ = 0;
   double time_build_ = 0;
   double cutoff_ = 0;
 };
