@@ -286,7 +286,7 @@ int main(int argc, char** argv) {
   using namespace rheodem;
   cli::parser args(argc, argv,
                    "usage: homogeneous_shear [--nu NU in (0,0.66), default 0.6] [--mu MU >= 0, 0.5] [--e E in (0,1], 0.7] "
-                   "[--kstar K > 0, 1e5] [--box L >= 3.9, 14] [--strain S > 0, 5] [--warmup W >= 0, 2] [--seed N, 1] "
+                   "[--kstar K > 0, 1e5] [--box L >= 2.6, 14] [--strain S > 0, 5] [--warmup W >= 0, 2] [--seed N, 1] "
                    "[--contact linear|hertz] [--integrator velocity_verlet|leapfrog|gear|symplectic_euler] "
                    "[--threads N, 1] [--dt-fraction N in [2,1e7], 50] [--sample-every N >= 1, 10] [--slabs N, 1] "
                    "[--profile FILE.csv] [--series FILE.csv] [--vtk FILE.vtk] [--dump FILE.dump] [--json] "
@@ -314,7 +314,7 @@ int main(int argc, char** argv) {
   o.scene.mu = args.get_double("--mu", 0.5, 0.0, 1e3);
   o.scene.e = args.get_double("--e", 0.7, 0.0, 1.0, true, false);
   o.scene.kstar = args.get_double("--kstar", 1e5, 0.0, 1e12, true, false);
-  o.scene.box = args.get_double("--box", 14, 3.9, 1e4);
+  o.scene.box = args.get_double("--box", 14, 2.6, 1e4);
   o.scene.dt_fraction = args.get_double("--dt-fraction", 50, 2.0, 1e7);
   o.scene.seed = static_cast<std::uint64_t>(args.get_int("--seed", 1, 0, 1ll << 62));
   o.strain = args.get_double("--strain", 5, 0.0, 1e6, true, false);

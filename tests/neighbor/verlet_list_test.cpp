@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <map>
 #include <vector>
 
@@ -91,11 +93,23 @@ TEST_CASE("Verlet list equals brute force with Lees–Edwards images at several 
   }
 }
 
-TEST_CASE("a periodic box narrower than 3 neighbour cutoffs is refused") {
-  boundary::periodic_box box({0, 0, 0}, {3.5, 8, 8});
-  auto p = random_particles(box.lo, box.hi, 20, 1, false);
+TEST_CASE("narrow periodic boxes (2 to 3 cutoffs) are searched whole along the narrow axes; narrower are refused") {
+  // Fewer than 3 cells along a periodic axis: one cell there, and the nearest image decides,
+  // which is unique while the box is at least 2 cutoffs wide (cutoff 1.3 here, particles of
+  // diameter 1). The oracle enumerates the images explicitly.
+  for (std::uint64_t seed : {4u, 5u}) {
+    boundary::periodic_box box({0, 0, 0}, {2.7, 3.5, 8});  // x: 2.08, y: 2.7 cutoffs
+    check_against_oracle(box, random_particles(box.lo, box.hi, 60, seed, false), 0.3);
+  }
+  for (double frac : {0.0, 0.31, -0.5, 0.4999}) {  // Lees–Edwards with a narrow y: all of x searched
+    boundary::lees_edwards box({0, 0, 0}, {6, 2.9, 5}, 1.0);
+    box.offset = frac * 6;
+    check_against_oracle(box, random_particles(box.lo, box.hi, 80, 9, false), 0.3);
+  }
+  boundary::periodic_box narrow({0, 0, 0}, {2.5, 8, 8});  // 2.5 < 2 × 1.3
+  auto p = random_particles(narrow.lo, narrow.hi, 20, 1, false);
   neighbor::verlet_list nl;
-  CHECK_THROWS_AS(nl.build(p, box, 0.0), configuration_error);
+  CHECK_THROWS_WITH_AS(nl.build(p, narrow, 0.0), doctest::Contains("at least 2 neighbour cutoffs"), configuration_error);
 }
 
 TEST_CASE("contact history survives a forced rebuild unchanged") {
@@ -183,4 +197,42 @@ TEST_CASE("history is carried in a canonical orientation when a re-sort swaps i 
       }
     }
   CHECK(checked > 100);  // most pairs did swap orientation
+}
+
+TEST_CASE("a 32-sphere box 3.36 wide (LAMMPS' granular unit-test size) runs: momentum kept, no contact missed") {
+  // Before narrow boxes were supported, anything below 3 cutoffs (3.9 here) was refused.
+  boundary::periodic_box box({0, 0, 0}, {3.36, 3.36, 3.36});
+  packing_params pp;
+  pp.solid_fraction = 32 * std::numbers::pi / 6 / std::pow(3.36, 3);  // 32 unit spheres
+  pp.seed = 3;
+  simulation<contact::linear_spring_dashpot, boundary::periodic_box> s;
+  s.box = box;
+  s.parts = make_packing(box, pp);
+  REQUIRE(s.parts.size() == 32);
+  const counter_rng rng(12);
+  for (std::size_t i = 0; i < s.parts.size(); ++i)
+    s.parts.velocity[i] = {rng.normal(3 * i), rng.normal(3 * i + 1), rng.normal(3 * i + 2)};
+  s.contact = {1e5, contact::default_kt(1e5), contact::gamma_n_from_restitution(0.8, 1e5, 0.5), 0, 0.5};
+  s.dt = s.collision_time() / 50;
+  s.initialize();
+  auto momentum = [&] {
+    vec3 P{};
+    for (std::size_t i = 0; i < s.parts.size(); ++i) P += s.parts.mass[i] * s.parts.velocity[i];
+    return P;
+  };
+  const vec3 P0 = momentum();
+  double scale = 0;
+  for (const auto& v : s.parts.velocity) scale += norm(v);
+  std::size_t contacts_seen = 0;
+  for (int k = 0; k < 2000; ++k) {
+    s.advance();
+    if (k % 100 == 0) {
+      std::size_t listed = 0;
+      for (const auto& r : s.records) listed += r.touching;
+      REQUIRE(listed == neighbor::brute_force_pairs(s.parts, s.box, 0.0).size());
+      contacts_seen += listed;
+    }
+  }
+  CHECK(norm(momentum() - P0) < 1e-12 * scale);
+  CHECK(contacts_seen > 0);
 }

@@ -77,8 +77,8 @@ TEST_CASE("scene parameters: nu outside (0, nu_max), box smaller than the cutoff
   q.kstar = 0;
   CHECK_THROWS_WITH_AS(q.validate(), "invalid kstar = 0: must be > 0", domain_error);
   q = p;
-  q.box = 3;
-  CHECK_THROWS_WITH_AS(q.validate(), doctest::Contains("invalid box = 3: must be >= 3 neighbour cutoffs"), domain_error);
+  q.box = 2.5;
+  CHECK_THROWS_WITH_AS(q.validate(), doctest::Contains("invalid box = 2.5: must be >= 2 neighbour cutoffs"), domain_error);
   q = p;
   q.dt_fraction = 1;
   CHECK_THROWS_WITH_AS(q.validate(), "invalid dt_fraction = 1: must be in [2, 1e+07]", domain_error);
@@ -119,8 +119,8 @@ TEST_CASE("simulation set-up: dt, skin, empty system, box below the cutoffs, par
   s.nlist.skin = -0.1;
   CHECK_THROWS_WITH_AS(s.initialize(), "invalid neighbour skin = -0.1: must be > 0", domain_error);
   s.nlist.skin = 0.3;
-  s.box = boundary::periodic_box({0, 0, 0}, {3, 6, 6});  // 3 < 3 × 1.3
-  CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("periodic box length along axis x = 3 is too small: it must be at least 3 neighbour cutoffs"),
+  s.box = boundary::periodic_box({0, 0, 0}, {2.5, 6, 6});  // 2.5 < 2 × 1.3
+  CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("periodic box length along axis x = 2.5 is too small: it must be at least 2 neighbour cutoffs"),
                        configuration_error);
 
   using W = testing::walled_sim<integrate::velocity_verlet>;

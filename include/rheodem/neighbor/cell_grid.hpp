@@ -22,24 +22,35 @@ struct cell_grid {
   std::vector<std::uint32_t> items;  // items[start[c] .. start[c+1])
   std::vector<std::uint32_t> cell_of_particle;
 
-  /// Lay out cells of width ≥ cutoff over [lo, hi). A periodic axis needs ≥ 3 cells, or the
-  /// 27-cell search would see a neighbour cell twice.
+  /// Lay out cells of width ≥ cutoff over [lo, hi). A periodic axis with room for fewer than 3
+  /// cells (a narrow box: the 27-cell search would see a neighbour cell twice) gets a single cell:
+  /// every particle is then a candidate along it and the nearest image decides. That needs the
+  /// box to be at least 2 cutoffs wide, so that no pair can reach two images of its partner.
   void layout(const vec3& lo_, const vec3& hi_, const std::array<bool, 3>& periodic, double cutoff) {
     lo = lo_;
     for (int a = 0; a < 3; ++a) {
       const double L = hi_[a] - lo_[a];
       int k = static_cast<int>(std::floor(L / cutoff));
       if (periodic[a] && k < 3) {
-        std::ostringstream os;
-        os << "periodic box length along axis " << "xyz"[a] << " = " << L
-           << " is too small: it must be at least 3 neighbour cutoffs (3 x " << cutoff << " = "
-           << 3 * cutoff << ")";
-        throw configuration_error(os.str());
+        if (!(L >= 2 * cutoff)) {
+          std::ostringstream os;
+          os << "periodic box length along axis " << "xyz"[a] << " = " << L
+             << " is too small: it must be at least 2 neighbour cutoffs (2 x " << cutoff << " = " << 2 * cutoff
+             << "), or a pair could touch two images of the same partner";
+          throw configuration_error(os.str());
+        }
+        k = 1;
       }
       k = std::clamp(k, 1, 1 << 10);
       n[a] = k;
       size[a] = L / k;
     }
+  }
+  /// One cell along axis a (a Lees–Edwards box with a single cell along y searches all of x: the
+  /// sliding images do not line up with the x cells).
+  void collapse(int a, const vec3& hi_) noexcept {
+    n[a] = 1;
+    size[a] = hi_[a] - lo[a];
   }
 
   int index_along(int a, double x) const noexcept {

@@ -52,6 +52,8 @@ public:
   template <class Boundary>
   void bin(const particles& p, const Boundary& b) {
     grid.layout(b.lo, b.hi, Boundary::periodic, cutoff_max(p));
+    if constexpr (Boundary::sheared)
+      if (grid.n[1] == 1) grid.collapse(0, b.hi);
     grid.bin(p.position);
   }
 
@@ -216,7 +218,7 @@ private:
     return true;
   }
   static void sort_range(std::uint32_t* partner_, pair_image* image_, std::size_t len) {
-    // insertion sort by partner (each partner appears once: the box is ≥ 3 cutoffs wide); lists
+    // insertion sort by partner (each partner appears once: the box is ≥ 2 cutoffs wide); lists
     // are short (~5–20)
     for (std::size_t k = 1; k < len; ++k) {
       const auto pj = partner_[k];

@@ -37,7 +37,7 @@ struct homogeneous_shear_params {
     rheodem::detail::require_positive("gdot", gdot);
     rheodem::detail::require_closed("dt_fraction", dt_fraction, 2.0, 1e7);
     rheodem::detail::require_non_negative("initial_temperature", initial_temperature);
-    if (!(box >= 3 * (1 + skin))) throw domain_error("box", box, ">= 3 neighbour cutoffs (3 (d + skin))");
+    if (!(box >= 2 * (1 + skin))) throw domain_error("box", box, ">= 2 neighbour cutoffs (2 (d + skin))");
   }
 };
 
