@@ -83,6 +83,23 @@ void BM_pair_forces(benchmark::State& st) {
   set_counters(st, s);
 }
 
+/// A sampling step's kernel: the same loop writing each touching pair's forces and torques for
+/// the stress and order-parameter measurements (a run-time switch inside the batched loop).
+template <class Law>
+void BM_pair_forces_sampled(benchmark::State& st) {
+  parallel::set_threads(static_cast<int>(st.range(1)));
+  auto s = prepared<shear_sys<Law>>(static_cast<int>(st.range(0)));
+  s.samples.assign(s.nlist.size(), {});
+  contact::force_scratch scratch;
+  for (auto _ : st) {
+    for (std::size_t i = 0; i < s.parts.size(); ++i) s.parts.force[i] = s.parts.torque[i] = {};
+    const double mo = contact::pair_forces<true, true, false, Law>(s.parts, s.nlist, s.records, s.samples, s.contact, s.box, s.dt, {},
+                                                                 s.parts.force.data(), s.parts.torque.data(), scratch);
+    benchmark::DoNotOptimize(mo);
+  }
+  set_counters(st, s);
+}
+
 /// The same kernel with the native-width copy of the batched loop forced (2 lanes in a baseline
 /// x86-64 build) where the CPU would run the AVX2 copy: the gain of the run-time dispatch.
 template <class Law>
@@ -147,6 +164,8 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_pair_forces<frictional>)->Name("pair_forces/linear")->Apply(sizes);
 BENCHMARK(BM_pair_forces<hertz>)->Name("pair_forces/hertz")->Apply(sizes);
 BENCHMARK(BM_pair_forces<frictionless>)->Name("pair_forces/frictionless")->Apply(sizes);
+BENCHMARK(BM_pair_forces_sampled<frictional>)->Name("pair_forces_sampled/linear")->Apply(sizes);
+BENCHMARK(BM_pair_forces_sampled<hertz>)->Name("pair_forces_sampled/hertz")->Apply(sizes);
 // The scalar path of the same laws (contact::scalar_path): the gain of the batched SIMD loop.
 BENCHMARK(BM_pair_forces<contact::scalar_path<frictional>>)->Name("pair_forces_scalar/linear")->Apply(sizes);
 BENCHMARK(BM_pair_forces<contact::scalar_path<hertz>>)->Name("pair_forces_scalar/hertz")->Apply(sizes);

@@ -14,12 +14,22 @@
 #pragma once
 
 #include <array>
-#include <chrono>
 #include <cstdint>
+#include <ctime>
 #include <type_traits>
 #include <utility>
 
 namespace rheodem {
+
+namespace detail {
+/// Seconds of wall time from an arbitrary origin (std::timespec_get: <chrono> would cost every
+/// user TU half a second of compile time for this one clock).
+inline double wall_seconds() noexcept {
+  std::timespec t{};
+  std::timespec_get(&t, TIME_UTC);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+}  // namespace detail
 
 /// The observer that never fires (selects the fast path at compile time).
 struct null_observer {
@@ -56,11 +66,11 @@ struct every_seconds_observer {
   double seconds;
   std::uint64_t check_every;
   F f;
-  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+  double last = detail::wall_seconds();
   bool due(std::uint64_t step) {
     if (check_every == 0 || step % check_every != 0) return false;
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last).count() < seconds) return false;
+    const double now = detail::wall_seconds();
+    if (now - last < seconds) return false;
     last = now;
     return true;
   }
@@ -84,7 +94,7 @@ struct run_report {
 template <class Sim, class... Observers>
 run_report run(Sim& sim, std::uint64_t n_steps, Observers&&... obs) {
   run_report rep;
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = detail::wall_seconds();
   constexpr bool bare = (std::is_same_v<std::decay_t<Observers>, null_observer> && ...);
   if constexpr (bare) {
     for (std::uint64_t k = 0; k < n_steps; ++k) sim.template advance<false>();
@@ -108,7 +118,7 @@ run_report run(Sim& sim, std::uint64_t n_steps, Observers&&... obs) {
     }
   }
   rep.steps = n_steps;
-  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.wall_seconds = detail::wall_seconds() - t0;
   return rep;
 }
 

@@ -13,7 +13,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -24,6 +23,7 @@
 #include "rheodem/contact/spring_dashpot.hpp"
 #include "rheodem/contact/wall_loop.hpp"
 #include "rheodem/core/error.hpp"
+#include "rheodem/core/message.hpp"
 #include "rheodem/core/particles.hpp"
 #include "rheodem/integrate/velocity_verlet.hpp"
 #include "rheodem/neighbor/pair_history.hpp"
@@ -137,7 +137,7 @@ public:
     }
     if (!std::isfinite(ke) || !std::isfinite(xs)) {
       check_finite();
-      std::ostringstream os;
+      rheodem::detail::message_builder os;
       os << "kinetic energy overflow at step " << step << " (t = " << time << ")";
       throw instability_error(os.str());
     }
@@ -146,7 +146,7 @@ public:
       double best = -1;
       for (std::size_t i = 0; i < n; ++i)
         if (const double w = norm2(parts.velocity[i]) / (4 * parts.radius[i] * parts.radius[i]); w > best) { best = w; who = i; }
-      std::ostringstream os;
+      rheodem::detail::message_builder os;
       os << "kinetic energy explosion at step " << step << " (t = " << time << "): particle id " << parts.id[who]
          << " moves " << std::sqrt(best) * dt << " diameters per step (speed " << norm(parts.velocity[who])
          << "), above displacement_limit = " << displacement_limit << " (reduce dt or increase damping)";
@@ -263,7 +263,7 @@ private:
     if (!diagnostics) return;
     max_overlap = mo;
     if (max_overlap > overlap_limit) {
-      std::ostringstream os;
+      rheodem::detail::message_builder os;
       os << "overlap blow-up at step " << step << " (t = " << time << "): max delta/d = " << max_overlap
          << " exceeds the bound " << overlap_limit << " (reduce dt or increase kn); particle id "
          << worst_overlap_particle();
@@ -283,11 +283,11 @@ public:
         {"force", &parts.force}, {"torque", &parts.torque}};
     for (const auto& [what, a] : fields) {
       std::size_t count = 0;
-      std::ostringstream ids;
+      rheodem::detail::message_builder ids;
       for (std::size_t i = 0; i < a->size(); ++i)
         if (bad((*a)[i]) && ++count <= 5) ids << (count > 1 ? ", " : "") << parts.id[i];
       if (count) {
-        std::ostringstream os;
+        rheodem::detail::message_builder os;
         os << "non-finite " << what << " of particle id " << ids.str() << (count > 5 ? ", ..." : "") << " ("
            << count << " particle" << (count > 1 ? "s" : "") << ") at step " << step << " (t = " << time << ")";
         throw instability_error(os.str());
@@ -307,7 +307,7 @@ private:
       const double kmax = Law::max_stiffness(contact, 2 * parts.radius[0], overlap_limit);  // at the overlap bound
       const double omega = std::sqrt(kmax / (0.5 * m));
       if (omega * dt > stability_limit()) {
-        std::ostringstream os;
+        rheodem::detail::message_builder os;
         os << "in (0, " << stability_limit() / omega << "] (the " << Integrator::name
            << " stability bound omega*dt <= " << stability_limit()
            << " for the contact stiffness " << kmax << "; set force_dt to override)";
@@ -318,7 +318,7 @@ private:
     for (std::size_t w = 0; w < n_walls; ++w)
       for (std::size_t i = 0; i < parts.size(); ++i)
         if (walls[w].gap(parts.position[i]) < 0) {
-          std::ostringstream os;
+          rheodem::detail::message_builder os;
           os << "particle id " << parts.id[i] << " starts behind wall " << w << " (axis "
              << "xyz"[walls[w].axis] << ", position " << walls[w].position << ")";
           throw configuration_error(os.str());

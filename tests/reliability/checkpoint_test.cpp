@@ -133,7 +133,8 @@ TEST_CASE("corrupted, truncated and foreign checkpoints give io_error") {
   }
   SUBCASE("a failed load leaves the target untouched") {
     auto bad = image;
-    bad.back() ^= std::byte{1};
+    REQUIRE(bad.size() > 16);  // also tells GCC 12's -Warray-bounds the image is not empty
+    bad[bad.size() - 1] ^= std::byte{1};
     CHECK_THROWS_AS(load(bad), io_error);
     CHECK(target.parts.size() == 0);
   }

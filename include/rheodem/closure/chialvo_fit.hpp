@@ -18,9 +18,14 @@
 // Caveat: with φ_c free, a state within ~1e-3 of φ_c makes Σr² non-smooth in φ_c (∂ln p̂_qs/∂φ_c
 // ∝ Δφ^{−1/3}); if the minimum sits on such a kink the iteration crawls and convergence_error is
 // thrown. Keep φ_c fixed, or leave such states out.
+// The functions here are templates (template <int = 0>) only so that a translation unit that
+// includes this header but calls none of them does not instantiate Eigen's solvers: header-only
+// code pays its compile time in every user's TU (docs/performance.md, compile time).
 #pragma once
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
+#include <Eigen/LU>  // inverse() for the parameter covariance
+#include <Eigen/QR>
 
 #include <algorithm>
 #include <cmath>
@@ -49,6 +54,7 @@ struct sample {
 
 /// A DEM state given with k* = k_n/(ρ_s d³ γ̇²) and its pressure and shear stress in any
 /// consistent units (e.g. the homogeneous-shear scene: d = 1, ρ_s = 6/π, γ̇ = 1).
+template <int = 0>
 inline sample dem_sample(double nu, double mu_p, double kstar, double pressure, double shear_stress,
                          double rho_s, double d, double gdot) {
   rheodem::detail::require_positive("kstar", kstar);
@@ -159,6 +165,7 @@ inline double& field(params& p, slot s) noexcept {
   return p.a_qs;
 }
 
+template <int = 0>
 inline void set(params& p, const std::vector<slot>& slots, const Eigen::VectorXd& x) {
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const double v = is_log(slots[k]) ? std::exp(x(static_cast<Eigen::Index>(k))) : x(static_cast<Eigen::Index>(k));
@@ -167,6 +174,7 @@ inline void set(params& p, const std::vector<slot>& slots, const Eigen::VectorXd
   }
 }
 
+template <int = 0>
 inline Eigen::VectorXd get(const params& p, const std::vector<slot>& slots) {
   Eigen::VectorXd x(static_cast<Eigen::Index>(slots.size()));
   params q = p;
@@ -178,10 +186,12 @@ inline Eigen::VectorXd get(const params& p, const std::vector<slot>& slots) {
 }
 
 // push_back, not insert(initializer_list): g++ 12 warns falsely (-Wstringop-overflow) on the latter.
+template <int = 0>
 inline void append(std::vector<slot>& v, std::initializer_list<slot> l) {
   for (slot s : l) v.push_back(s);
 }
 
+template <int = 0>
 inline std::size_t distinct_frictions(std::span<const sample> s) {
   std::set<double> m;
   for (const auto& x : s) m.insert(x.mu_p);
@@ -189,6 +199,7 @@ inline std::size_t distinct_frictions(std::span<const sample> s) {
 }
 
 /// Adds the slots of a friction-dependent law; checks that the data can determine them.
+template <int = 0>
 inline void add_law(std::vector<slot>& slots, friction_law_fit mode, std::span<const sample> s, slot single, slot x0,
                     slot xinf, slot ref, const char* what) {
   const double distinct = static_cast<double>(distinct_frictions(s));
@@ -212,6 +223,7 @@ inline void add_law(std::vector<slot>& slots, friction_law_fit mode, std::span<c
   }
 }
 
+template <int = 0>
 inline void require_samples(std::span<const sample> s, std::size_t n_params, bool friction) {
   if (n_params == 0) throw domain_error("fitted parameters", 0.0, ">= 1 (every option is off)");
   if (s.size() < n_params)
@@ -231,6 +243,7 @@ inline void require_samples(std::span<const sample> s, std::size_t n_params, boo
 }
 
 /// The jamming point for the fit: like jamming_fraction, with ∂φ_c/∂(slot) for the φ_c slots.
+template <int = 0>
 inline double phi_c_and_gradient(const params& p, double mu_p, double& d0, double& dinf, double& dref) {
   if (p.phi_c_override > 0.0) {
     d0 = dinf = dref = 0.0;
@@ -270,6 +283,7 @@ std::pair<double, double> relative_errors(Eigen::Index n, RelativeError&& relati
   return {std::sqrt(s2 / static_cast<double>(n)), mx};
 }
 
+template <int = 0>
 inline fit_report finish(const fit::lm_result& o, params fitted, const std::vector<slot>& slots, double rms_rel,
                          double max_rel) {
   const Eigen::Index n = o.r.size(), m = o.x.size();
@@ -299,6 +313,7 @@ inline fit_report finish(const fit::lm_result& o, params fitted, const std::vect
 }  // namespace fit_detail
 
 /// Least-squares calibration of the pressure p̂(ν, μ_p, γ̂) on ln p̂, from `start`.
+template <int = 0>
 inline fit_report fit_pressure(std::span<const sample> samples, const params& start = {},
                                const pressure_fit_options& opt = {}) {
   using fit_detail::slot;
@@ -376,6 +391,7 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
 }
 
 /// Least-squares calibration of the stress ratio μ(μ_p, I) at the measured I = γ̂/√p̂, from `start`.
+template <int = 0>
 inline fit_report fit_friction(std::span<const sample> samples, const params& start = {},
                                const friction_fit_options& opt = {}) {
   using fit_detail::slot;
@@ -431,6 +447,7 @@ struct calibration {
 };
 
 /// Both fits; the stress-ratio fit starts from the pressure fit's parameters (they share none).
+template <int = 0>
 inline calibration calibrate(std::span<const sample> samples, const params& start = {},
                              const pressure_fit_options& popt = {}, const friction_fit_options& fopt = {}) {
   calibration c;

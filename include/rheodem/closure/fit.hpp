@@ -14,9 +14,13 @@
 //    (Fig. 4.5: flat below ν ≈ 0.57, a sharp rise near packing, saturating), so we use the smooth
 //    monotone logistic ρ(ν) = ρ_max / (1 + exp(−(ν − ν_half)/w)), ρ_max ∈ (0, 1], w > 0, fitted by
 //    Levenberg–Marquardt in (ρ_max, ν_half, ln w).
+// The functions here are templates (template <int = 0>) only so that a translation unit that
+// includes this header but calls none of them does not instantiate Eigen's solvers: header-only
+// code pays its compile time in every user's TU (docs/performance.md, compile time).
 #pragma once
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
+#include <Eigen/QR>
 
 #include <algorithm>
 #include <cmath>
@@ -31,6 +35,7 @@
 namespace rheodem::closure::fit {
 
 /// ε̂ = ‖Kx − y‖₂ / ‖y‖₂, Eq. 4.11.
+template <int = 0>
 inline double relative_error(const Eigen::MatrixXd& K, const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   const double ny = y.norm();
   if (!(ny > 0.0)) throw domain_error("|y|", ny, "> 0 (relative error of an all-zero target)");
@@ -43,6 +48,7 @@ struct linear_system {
 };
 
 /// The 6N × (2 or 3) system of 4.2 / 4.10. Throws for mismatched sizes, no samples, σ0 ≤ 0.
+template <int = 0>
 inline linear_system objective_system(std::span<const Eigen::Matrix3d> total,
                                       std::span<const Eigen::Matrix3d> fluid, bool with_gamma) {
   if (total.size() != fluid.size())
@@ -81,6 +87,7 @@ struct objective_fit {
 
 /// Least-squares (α, β[, γ]) from samples (column-pivoted QR; throws if the samples do not
 /// determine every coefficient, e.g. all isotropic, which leaves β free).
+template <int = 0>
 inline objective_fit fit_objective(std::span<const Eigen::Matrix3d> total, std::span<const Eigen::Matrix3d> fluid,
                                    bool with_gamma = false) {
   const linear_system sys = objective_system(total, fluid, with_gamma);
@@ -110,6 +117,7 @@ struct polynomial_fit {
 };
 
 /// Least-squares polynomial of the given degree through (x_k, y_k) (e.g. α(ρ) with degree 3).
+template <int = 0>
 inline polynomial_fit fit_polynomial(std::span<const double> x, std::span<const double> y, int degree = 3) {
   if (x.size() != y.size()) throw domain_error("y samples", static_cast<double>(y.size()), "as many as x samples");
   if (degree < 0) throw domain_error("degree", degree, ">= 0");
@@ -148,6 +156,7 @@ struct logistic_fit {
 /// Levenberg–Marquardt fit (levenberg_marquardt.hpp) of the logistic OP curve. `guess.width <= 0` picks a start from the
 /// data (ρ_max from the largest sample, ν_half where ρ crosses half of it). Throws
 /// convergence_error if no step reduces the residual to a stationary point in max_iterations.
+template <int = 0>
 inline logistic_fit fit_op_logistic(std::span<const double> nu, std::span<const double> rho, logistic guess = {0, 0, 0},
                                     int max_iterations = 500) {
   if (nu.size() != rho.size()) throw domain_error("rho samples", static_cast<double>(rho.size()), "as many as nu samples");

@@ -9,7 +9,8 @@
 // dynamic matrices); it is not an evaluation path.
 #pragma once
 
-#include <Eigen/Dense>
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 
 #include <algorithm>
 #include <string>

@@ -188,9 +188,12 @@ RHEODEM_LANES_INLINE void scatter_history(const typename Law::template history<l
 /// contraction differs between the two.
 /// Always inlined into the copy of the loop that calls it (one per instruction set,
 /// detail/isa.hpp), so its lane code is compiled for that copy's target.
-template <int W, bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
+/// Sampling is a run-time switch here (one well-predicted branch per batch and per touching pair):
+/// a compile-time one would double the copies of this loop that every user TU compiles
+/// (docs/performance.md, compile time) for a step taken once in every sample interval.
+template <int W, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
-                                          std::vector<contact_sample>& samples, const typename Law::params& prm,
+                                          std::vector<contact_sample>* samples, const typename Law::params& prm,
                                           const Boundary& box, double dt, step_motion step, const vec3* shift,
                                           std::size_t i_begin, std::size_t i_end, vec3* F, vec3* T) {
   constexpr bool keep_records = Record::stores;
@@ -219,6 +222,11 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
     std::uint32_t k[capacity + W], i[capacity + W], j[capacity + W];
   };
   chunk c;
+  const bool sample = samples != nullptr;
+  contact_sample* const smp_out = sample ? samples->data() : nullptr;
+  // Every listed pair's sample starts empty (a pair not touching keeps it so).
+  if (sample && i_begin < i_end)
+    std::fill(smp_out + nl.offsets[i_begin], smp_out + nl.offsets[i_end], contact_sample{});
   const vec3* const x = p.position.data();
   const vec3* const v = p.velocity.data();
   const vec3* const w = p.omega.data();
@@ -319,7 +327,7 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
       const pair_result<real> fp = Law::evaluate(prm, g, h, dt_history);
       const lvec f = fp.fn + fp.ft;
       lanes::store(f.x, c.fx + b), lanes::store(f.y, c.fy + b), lanes::store(f.z, c.fz + b);
-      if constexpr (Sample) {
+      if (sample) {
         lanes::store(fp.fn.x, c.fnx + b), lanes::store(fp.fn.y, c.fny + b), lanes::store(fp.fn.z, c.fnz + b);
         lanes::store(fp.ft.x, c.ftx + b), lanes::store(fp.ft.y, c.fty + b), lanes::store(fp.ft.z, c.ftz + b);
       }
@@ -361,8 +369,8 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
         ti += vec3{c.tix[q], c.tiy[q], c.tiz[q]};
         T[j] += vec3{c.tjx[q], c.tjy[q], c.tjz[q]};
       }
-      if constexpr (Sample) {
-        auto& smp = samples[c.k[q]];
+      if (sample) {
+        auto& smp = smp_out[c.k[q]];
         smp.r = {c.rx[q], c.ry[q], c.rz[q]};
         smp.fn = {c.fnx[q], c.fny[q], c.fnz[q]};
         smp.ft = {c.ftx[q], c.fty[q], c.ftz[q]};
@@ -399,7 +407,6 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
         // taken branch instead of a mispredicted one on the overlap test.
         if constexpr (write_records)
           if (static_cast<int>(records[k].touching) > touching) records[k] = Record{};
-        if constexpr (Sample) samples[k] = {};
         c.rx[pos] = pair.r.x, c.ry[pos] = pair.r.y, c.rz[pos] = pair.r.z, c.rsum[pos] = pair.rsum;
         c.k[pos] = k, c.i[pos] = static_cast<std::uint32_t>(i), c.j[pos] = j;
         pos += touching;
@@ -418,37 +425,34 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
 /// build) its copy compiled for AVX2 with 4 lanes: the two entry points detail/isa.hpp chooses
 /// between. Separate functions with the loop's own parameters, so that inside each the loop's
 /// state lives in registers (through a closure of references it was measured 3–5 % slower).
-template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
+template <bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 double batched_pairs_native(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
-                            std::vector<contact_sample>& samples, const typename Law::params& prm,
+                            std::vector<contact_sample>* samples, const typename Law::params& prm,
                             const Boundary& box, double dt, step_motion step, const vec3* shift,
                             std::size_t i_begin, std::size_t i_end, vec3* F, vec3* T) {
-  return batched_pairs<lanes::width, Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
+  return batched_pairs<lanes::width, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
                                                                         shift, i_begin, i_end, F, T);
 }
 #if RHEODEM_LANES_DISPATCH
-template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
+template <bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 [[gnu::target("avx2")]] double batched_pairs_avx2(particles& p, const neighbor::verlet_list& nl,
-                                                  std::vector<Record>& records, std::vector<contact_sample>& samples,
+                                                  std::vector<Record>& records, std::vector<contact_sample>* samples,
                                                   const typename Law::params& prm, const Boundary& box, double dt,
                                                   step_motion step, const vec3* shift, std::size_t i_begin,
                                                   std::size_t i_end, vec3* F, vec3* T) {
-  return batched_pairs<4, Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step, shift,
+  return batched_pairs<4, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step, shift,
                                                              i_begin, i_end, F, T);
 }
 #endif
 #endif
-}  // namespace loop_detail
 
-/// Particle–particle forces, added to force_out / torque_out (arrays of p.size()). Commit: a time
-/// step's evaluation, or evaluate-only (see the header comment). SeparateStep: the history
-/// advances with step.velocity/omega (the drift velocities) rather than p.velocity/omega.
-/// Returns the largest δ/d seen.
-template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
-double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
-                   std::vector<contact_sample>& samples, const typename Law::params& prm,
-                   const Boundary& box, double dt, step_motion step, vec3* force_out, vec3* torque_out,
-                   force_scratch& scratch) {
+/// pair_forces with sampling as a run-time switch (samples == nullptr: none written), so that a
+/// user TU compiles each copy of the loop once rather than once with and once without samples.
+template <bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
+double pair_forces_at(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
+                      std::vector<contact_sample>* const samples, const typename Law::params& prm,
+                      const Boundary& box, double dt, step_motion step, vec3* force_out, vec3* torque_out,
+                      force_scratch& scratch) {
   static_assert(contact_law<Law>, "the contact law does not satisfy the contract of contact/law.hpp");
   using loop_detail::branch;
   using loop_detail::listed_pair;
@@ -481,8 +485,10 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
   const double* const mass = p.mass.data();
   const std::uint32_t* const partner = nl.partner.data();
   const pair_image* const image = nl.image.data();
+  contact_sample* const smp_out = samples ? samples->data() : nullptr;
 
-  auto body = [&](std::size_t i_begin, std::size_t i_end, vec3* F, vec3* T) {
+  // (a generic lambda: compiled only where the scalar path is taken)
+  auto body = [&](auto i_begin, std::size_t i_end, vec3* F, vec3* T) {
     double mo = 0;
     for (std::size_t i = i_begin; i < i_end; ++i) {
       const vec3 xi = x[i], vi = v[i];
@@ -503,7 +509,7 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
           // only a contact that has just ended needs clearing.
           if constexpr (write_records)
             if (records[k].touching) records[k] = Record{};
-          if constexpr (Sample) samples[k] = {};
+          if (smp_out) smp_out[k] = {};
           continue;
         }
         const double rl = std::sqrt(r2), inv_r = 1.0 / rl;
@@ -553,7 +559,7 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
           ti += tqi;
           T[j] += tqj;
         }
-        if constexpr (Sample) samples[k] = {r, fp.fn, fp.ft, tqi, tqj};
+        if (smp_out) smp_out[k] = {r, fp.fn, fp.ft, tqi, tqj};
         mo = std::max(mo, g.delta / rsum);
       }
       F[i] += fi;
@@ -564,19 +570,22 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
 
   // The batched path (lanes.hpp) where the law is vectorizable; else the scalar body.
   [[maybe_unused]] const lanes_kernel kernel = batched_kernel();
+  // Evaluate-only passes (initialisation, re-sampling: rare) take the scalar body, which gives the
+  // batched loop's bits without FMA (and round-off-close ones with it), so each user TU compiles
+  // the batched loop once per instruction set (about a second each, docs/performance.md).
   auto run = [&](std::size_t b, std::size_t e, vec3* F, vec3* T) {
 #if RHEODEM_HAS_LANES
-    if constexpr (law_detail::vectorizable<Law>()) {
+    if constexpr (law_detail::vectorizable<Law>() && Commit) {
 #if RHEODEM_LANES_DISPATCH
       if (kernel == lanes_kernel::avx2)
-        return loop_detail::batched_pairs_avx2<Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt,
-                                                                                 step, shift.data(), b, e, F, T);
+        return batched_pairs_avx2<Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
+                                                             shift.data(), b, e, F, T);
 #endif
-      return loop_detail::batched_pairs_native<Sample, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt,
-                                                                                 step, shift.data(), b, e, F, T);
+      return batched_pairs_native<Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
+                                                             shift.data(), b, e, F, T);
     } else
 #endif
-      return body(b, e, F, T);
+      return body(std::size_t{b}, e, F, T);
   };
   if (nt == 1) {
     max_ov = run(0, n, force_out, torque_out);
@@ -604,6 +613,21 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
     for (int t = 0; t < nt; ++t) max_ov = std::max(max_ov, scratch.max_overlap[t]);
   }
   return max_ov;
+}
+}  // namespace loop_detail
+
+/// Particle–particle forces, added to force_out / torque_out (arrays of p.size()). Sample: each
+/// listed pair's contact_sample is written too (zero for a pair not touching). Commit: a time
+/// step's evaluation, or evaluate-only (see the header comment). SeparateStep: the history
+/// advances with step.velocity/omega (the drift velocities) rather than p.velocity/omega.
+/// Returns the largest δ/d seen.
+template <bool Sample, bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
+double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
+                   std::vector<contact_sample>& samples, const typename Law::params& prm,
+                   const Boundary& box, double dt, step_motion step, vec3* force_out, vec3* torque_out,
+                   force_scratch& scratch) {
+  return loop_detail::pair_forces_at<Commit, SeparateStep, Law>(p, nl, records, Sample ? &samples : nullptr, prm, box,
+                                                                dt, step, force_out, torque_out, scratch);
 }
 
 }  // namespace rheodem::contact

@@ -31,7 +31,10 @@
 #include <utility>
 
 #include "rheodem/core/vec3.hpp"
-#if defined(__SSE2__)
+// Only an AVX-512 build needs the intrinsics header (for _mm512_sqrt_pd); the SSE2 and AVX roots
+// are the compilers' own builtins, the ones the intrinsics wrap: <immintrin.h> alone would add
+// 0.7 s to every user TU (docs/performance.md, compile time).
+#if defined(__AVX512F__)
 #include <immintrin.h>
 #endif
 
@@ -40,9 +43,16 @@
 // every lane helper is forced inline.
 #define RHEODEM_LANES_INLINE [[gnu::always_inline]] inline
 
-// A 32-byte vector in a function of a baseline translation unit makes GCC and Clang note that its
-// calling convention would differ with AVX (-Wpsabi); these helpers are always inlined, so no call
-// ever passes one. The note is reported at the instantiation, so the CMake target adds -Wno-psabi.
+// A 32-byte vector in a function of a baseline translation unit makes GCC note that its calling
+// convention would differ with AVX (-Wpsabi); these helpers are always inlined, so no call ever
+// passes one. The note is reported at the instantiation, which can lie anywhere after this
+// header in the user's TU, so the note is switched off for the rest of the TU (it concerns only
+// passing such vectors between TUs compiled differently, which the library never does).
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wpsabi"
+#elif defined(__GNUC__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 // GCC 12: a false -W(maybe-)uninitialized inside _mm512_sqrt_pd (its undefined pass-through
@@ -96,7 +106,7 @@ template <int W>
 struct basic_mask {
   raw_bits<W> bits;
   basic_mask() = default;
-  RHEODEM_LANES_INLINE explicit basic_mask(raw_bits<W> b) noexcept : bits(b) {}
+  RHEODEM_LANES_INLINE explicit basic_mask(const raw_bits<W>& b) noexcept : bits(b) {}
   RHEODEM_LANES_INLINE explicit basic_mask(bool b) noexcept
       : bits(detail::make<raw_bits<W>, W>([b](int) { return b ? std::int64_t(-1) : std::int64_t(0); })) {}
   RHEODEM_LANES_INLINE bool operator[](int l) const noexcept { return bits[l] != 0; }
@@ -110,7 +120,7 @@ template <int W>
 struct basic_real {
   raw_real<W> v;
   basic_real() = default;
-  RHEODEM_LANES_INLINE explicit basic_real(raw_real<W> r) noexcept : v(r) {}
+  RHEODEM_LANES_INLINE explicit basic_real(const raw_real<W>& r) noexcept : v(r) {}
   RHEODEM_LANES_INLINE basic_real(double s) noexcept : v(detail::make<raw_real<W>, W>([s](int) { return s; })) {}
   RHEODEM_LANES_INLINE double operator[](int l) const noexcept { return v[l]; }
 };
@@ -184,10 +194,10 @@ RHEODEM_LANES_INLINE R<W> sqrt(const R<W>& a) noexcept {
   if constexpr (W == 8) return R<W>((raw_real<W>)_mm512_sqrt_pd((__m512d)a.v));
 #endif
 #if defined(__AVX__)
-  if constexpr (W == 4) return R<W>((raw_real<W>)_mm256_sqrt_pd((__m256d)a.v));
+  if constexpr (W == 4) return R<W>(__builtin_ia32_sqrtpd256(a.v));
 #endif
 #if defined(__SSE2__)
-  if constexpr (W == 2) return R<W>((raw_real<W>)_mm_sqrt_pd((__m128d)a.v));
+  if constexpr (W == 2) return R<W>(__builtin_ia32_sqrtpd(a.v));
 #endif
   if constexpr (W > 2 && W % 2 == 0) {
     // Two halves: in the AVX2 copy of a baseline build's loop, two VEX-encoded SSE2 roots.

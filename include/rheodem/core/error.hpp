@@ -6,10 +6,11 @@
 #pragma once
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+
+#include "rheodem/core/message.hpp"
 
 namespace rheodem {
 
@@ -28,7 +29,7 @@ public:
 
 private:
   static std::string make_message(std::string_view p, double v, std::string_view range) {
-    std::ostringstream os;
+    rheodem::detail::message_builder os;
     os.precision(10);
     os << "invalid " << p << " = " << v << ": must be " << range;
     return os.str();
@@ -68,7 +69,7 @@ inline void require_finite(std::string_view name, double v) {
 inline void require_open(std::string_view name, double v, double lo, double hi) {
   require_finite(name, v);
   if (!(v > lo && v < hi)) {
-    std::ostringstream os;
+    rheodem::detail::message_builder os;
     os << "in (" << lo << ", " << hi << ")";
     throw domain_error(name, v, os.str());
   }
@@ -77,7 +78,7 @@ inline void require_open(std::string_view name, double v, double lo, double hi) 
 inline void require_closed(std::string_view name, double v, double lo, double hi) {
   require_finite(name, v);
   if (!(v >= lo && v <= hi)) {
-    std::ostringstream os;
+    rheodem::detail::message_builder os;
     os << "in [" << lo << ", " << hi << "]";
     throw domain_error(name, v, os.str());
   }
@@ -86,7 +87,7 @@ inline void require_closed(std::string_view name, double v, double lo, double hi
 inline void require_half_open(std::string_view name, double v, double lo, double hi) {
   require_finite(name, v);
   if (!(v > lo && v <= hi)) {
-    std::ostringstream os;
+    rheodem::detail::message_builder os;
     os << "in (" << lo << ", " << hi << "]";
     throw domain_error(name, v, os.str());
   }

@@ -51,6 +51,12 @@ struct packing_report {
 namespace detail {
 template <class Box>
 double box_volume_for_packing(const Box& b) { return b.volume(); }
+// The packing's law: frictionless linear springs through the scalar loop. Packing runs once per
+// scene, so the batched copies (about a second of compile time each, per instruction set, in
+// every TU that builds a scene) would buy a few per cent of a one-off cost.
+struct packing_law : contact::linear_frictionless {
+  static constexpr bool vectorizable = false;
+};
 }  // namespace detail
 
 /// Fill `box` with spheres at the target solid fraction. Returns the particles and a report.
@@ -80,7 +86,7 @@ particles make_packing(const Box& box, const packing_params& in, packing_report*
   const double scale = std::cbrt(target_vol / vol);
   for (double& d : diam) d *= scale;
 
-  using sys_t = simulation<contact::linear_frictionless, Box, integrate::velocity_verlet, features<0, false, false, false>>;
+  using sys_t = simulation<detail::packing_law, Box, integrate::velocity_verlet, features<0, false, false, false>>;
   sys_t s;
   s.box = box;
   s.contact.kn = 1.0;

@@ -31,17 +31,16 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <span>
-#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "rheodem/core/error.hpp"
+#include "rheodem/core/message.hpp"
 #include "rheodem/neighbor/verlet_list.hpp"
 #include "rheodem/simulation.hpp"
 
@@ -102,7 +101,7 @@ public:
 
 private:
   static std::string size_message(const std::string& name, std::size_t have, std::size_t want) {
-    std::ostringstream os;
+    rheodem::detail::message_builder os;
     os << "checkpoint extra section '" << name << "' has " << have << " bytes, expected " << want;
     return os.str();
   }
@@ -204,7 +203,7 @@ public:
   }
   void end_section(std::size_t end, const char* tag) {
     if (pos_ != end) {
-      std::ostringstream os;
+      rheodem::detail::message_builder os;
       os << "malformed checkpoint: section '" << tag << "' has " << (end > pos_ ? end - pos_ : pos_ - end)
          << (end > pos_ ? " unread" : " missing") << " bytes";
       throw io_error(os.str());
@@ -217,7 +216,7 @@ private:
     if (n > remaining()) fail_truncated(what, n);
   }
   [[noreturn]] void fail_truncated(const char* what, std::uint64_t n) const {
-    std::ostringstream os;
+    rheodem::detail::message_builder os;
     os << "truncated checkpoint: '" << what << "' needs " << n << " bytes at offset " << pos_ << ", only "
        << remaining() << " left";
     throw io_error(os.str());
@@ -232,7 +231,7 @@ template <class Sim>
 std::string layout_signature() {
   using L = typename Sim::law_type;
   using F = typename Sim::features_type;
-  std::ostringstream os;
+  rheodem::detail::message_builder os;
   os << contact::law_name<L>() << "/" << Sim::boundary_type::name << "/" << Sim::integrator_type::name << "/walls=" << F::walls
      << "/gravity=" << F::gravity << "/damping=" << F::external_damping << "/age=" << F::track_age;
   return os.str();
@@ -377,7 +376,7 @@ void decode_checkpoint(std::span<const std::byte> image, Sim& sim, checkpoint_ex
   using namespace checkpoint_detail;
   using record = typename Sim::record;
   if (image.size() < checkpoint_header_size) {
-    std::ostringstream os;
+    rheodem::detail::message_builder os;
     os << "truncated checkpoint: " << image.size() << " bytes, shorter than the " << checkpoint_header_size
        << "-byte header";
     throw io_error(os.str());
@@ -391,20 +390,21 @@ void decode_checkpoint(std::span<const std::byte> image, Sim& sim, checkpoint_ex
   std::memcpy(&sum, image.data() + 24, 8);
   if (bom != 0x01020304u) throw io_error("checkpoint written on a machine of the other byte order");
   if (version != checkpoint_version) {
-    std::ostringstream os;
+    rheodem::detail::message_builder os;
     os << "unsupported checkpoint version " << version << " (this build reads version " << checkpoint_version << ")";
     throw io_error(os.str());
   }
   const auto payload = image.subspan(checkpoint_header_size);
   if (size != payload.size()) {
-    std::ostringstream os;
+    rheodem::detail::message_builder os;
     os << (size > payload.size() ? "truncated" : "oversized") << " checkpoint: the header announces " << size
        << " payload bytes, the file holds " << payload.size();
     throw io_error(os.str());
   }
   if (const auto got = fnv1a64(payload); got != sum) {
-    std::ostringstream os;
-    os << std::hex << "corrupted checkpoint: checksum mismatch (stored 0x" << sum << ", computed 0x" << got << ")";
+    rheodem::detail::message_builder os;
+    os << "corrupted checkpoint: checksum mismatch (stored 0x" << rheodem::detail::hex(sum) << ", computed 0x"
+       << rheodem::detail::hex(got) << ")";
     throw io_error(os.str());
   }
 
@@ -589,40 +589,44 @@ void decode_checkpoint(std::span<const std::byte> image, Sim& sim, checkpoint_ex
   if (extras) *extras = std::move(xs);
 }
 
-/// Write a checkpoint of `sim` to `path` atomically (temporary file, then rename).
+/// Write a checkpoint of `sim` to `path` atomically (temporary file, then rename). Plain C stdio:
+/// <fstream> and <filesystem> would cost every user TU half a second of compile time.
 template <class Sim>
-void save_checkpoint(const std::filesystem::path& path, const Sim& sim, const checkpoint_extras& extras = {}) {
+void save_checkpoint(const std::string& path, const Sim& sim, const checkpoint_extras& extras = {}) {
   const auto image = encode_checkpoint(sim, extras);
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw io_error("cannot open '" + tmp.string() + "' for writing");
-    f.write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
-    f.flush();
-    if (!f) throw io_error("writing checkpoint '" + tmp.string() + "' failed");
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw io_error("cannot open '" + tmp + "' for writing");
+  const bool written = std::fwrite(image.data(), 1, image.size(), f) == image.size();
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !closed) {
+    std::remove(tmp.c_str());
+    throw io_error("writing checkpoint '" + tmp + "' failed");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw io_error("cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw io_error("cannot rename '" + tmp + "' to '" + path + "'");
 }
 
 /// Read the checkpoint at `path` into `sim` (and `extras`, when given). io_error on any problem;
 /// the message names the file.
 template <class Sim>
-void load_checkpoint(const std::filesystem::path& path, Sim& sim, checkpoint_extras* extras = nullptr) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw io_error("cannot open checkpoint '" + path.string() + "'");
-  std::vector<char> raw((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (f.bad()) throw io_error("reading checkpoint '" + path.string() + "' failed");
+void load_checkpoint(const std::string& path, Sim& sim, checkpoint_extras* extras = nullptr) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw io_error("cannot open checkpoint '" + path + "'");
+  std::vector<std::byte> raw;
+  std::byte buf[1 << 16];
+  std::size_t got = 0;
+  while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) raw.insert(raw.end(), buf, buf + got);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw io_error("reading checkpoint '" + path + "' failed");
   try {
-    decode_checkpoint(std::as_bytes(std::span<const char>(raw)), sim, extras);
+    decode_checkpoint(std::span<const std::byte>(raw), sim, extras);
   } catch (const io_error& e) {
-    throw io_error("checkpoint '" + path.string() + "': " + e.what());
+    throw io_error("checkpoint '" + path + "': " + e.what());
   }
 }
 template <class Sim>
-void load_checkpoint(const std::filesystem::path& path, Sim& sim, checkpoint_extras& extras) {
+void load_checkpoint(const std::string& path, Sim& sim, checkpoint_extras& extras) {
   load_checkpoint(path, sim, &extras);
 }
 

@@ -7,10 +7,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <sstream>
 #include <vector>
 
 #include "rheodem/core/error.hpp"
+#include "rheodem/core/message.hpp"
 #include "rheodem/core/vec3.hpp"
 
 namespace rheodem::neighbor {
@@ -33,7 +33,7 @@ struct cell_grid {
       int k = static_cast<int>(std::floor(L / cutoff));
       if (periodic[a] && k < 3) {
         if (!(L >= 2 * cutoff)) {
-          std::ostringstream os;
+          rheodem::detail::message_builder os;
           os << "periodic box length along axis " << "xyz"[a] << " = " << L
              << " is too small: it must be at least 2 neighbour cutoffs (2 x " << cutoff << " = " << 2 * cutoff
              << "), or a pair could touch two images of the same partner";

@@ -63,13 +63,13 @@
 #include <cstdint>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <type_traits>
 #include <vector>
 
 #include "rheodem/boundary/couette_slice.hpp"
 #include "rheodem/contact/collision.hpp"
 #include "rheodem/core/error.hpp"
+#include "rheodem/core/message.hpp"
 #include "rheodem/core/packing.hpp"
 #include "rheodem/core/units.hpp"
 #include "rheodem/measure/block_average.hpp"
@@ -252,7 +252,7 @@ settle_report settle_couette_slice(Sys& s, const couette_slice_params& p) {
     r.kinetic_energy = translational_kinetic_energy(s.parts) / n;
     if (r.time >= p.settle_min_time && r.kinetic_energy < p.settle_kinetic) return r;
     if (r.time > p.settle_max_time) {
-      std::ostringstream os;
+      rheodem::detail::message_builder os;
       os << "couette slice: the bed did not settle within " << p.settle_max_time
          << " t0 (translational kinetic energy per particle " << r.kinetic_energy << " > " << p.settle_kinetic << ")";
       throw convergence_error(os.str());
