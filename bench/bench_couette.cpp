@@ -14,7 +14,7 @@ namespace {
 
 using namespace rheodem;
 using system_t = simulation<contact::linear_spring_dashpot, boundary::couette_box, integrate::velocity_verlet,
-                            features<3, true, false, true>>;
+                            features<scene_features{.walls = 3, .gravity = true}>>;
 
 void bm_couette_step(benchmark::State& st) {
   parallel::set_threads(1);

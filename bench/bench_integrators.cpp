@@ -88,7 +88,7 @@ double total_energy(const Sys& s) {
 template <class Integrator>
 void energy_rows() {
   for (double N : fractions) {
-    using sys_t = simulation<contact::linear_frictionless, boundary::periodic_box, Integrator, features<0, false, false, false>>;
+    using sys_t = simulation<contact::linear_frictionless, boundary::periodic_box, Integrator, features<scene_features{.track_age = false}>>;
     sys_t s;
     const double L = 8;
     s.box = boundary::periodic_box({0, 0, 0}, {L, L, L});

@@ -177,7 +177,7 @@ BENCHMARK(BM_pair_forces_order)->Name("pair_forces_order/linear")->ArgNames({"k"
     ->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_neighbour_build)->Name("neighbour_build")->Apply(sizes);
 BENCHMARK(BM_step<shear_sys<frictional>>)->Name("step/full")->Apply(sizes);
-BENCHMARK(BM_step<shear_sys<frictional, features<0, false, false, false>>>)->Name("step/no_age")->Apply(sizes);
+BENCHMARK(BM_step<shear_sys<frictional, features<scene_features{.track_age = false}>>>)->Name("step/no_age")->Apply(sizes);
 BENCHMARK(BM_step<shear_sys<frictionless>>)->Name("step/frictionless")->Apply(sizes);
-BENCHMARK(BM_step<shear_sys<frictionless, features<0, false, false, false>>>)->Name("step/frictionless_no_age")->Apply(sizes);
-BENCHMARK(BM_step<shear_sys<frictional, features<2, true, false, true>>>)->Name("step/walls_gravity")->Apply(sizes);
+BENCHMARK(BM_step<shear_sys<frictionless, features<scene_features{.track_age = false}>>>)->Name("step/frictionless_no_age")->Apply(sizes);
+BENCHMARK(BM_step<shear_sys<frictional, features<scene_features{.walls = 2, .gravity = true}>>>)->Name("step/walls_gravity")->Apply(sizes);

@@ -19,7 +19,7 @@ using namespace rheodem;
 
 template <bool TrackAge>
 using sim_t = simulation<contact::linear_spring_dashpot, boundary::lees_edwards, integrate::velocity_verlet,
-                         features<0, false, false, TrackAge>>;
+                         features<scene_features{.track_age = TrackAge}>>;
 
 template <bool TrackAge>
 sim_t<TrackAge>& scene() {

@@ -77,7 +77,7 @@ void write_lammps_data(const Sys& s, const std::string& path) {
 
 template <class Law, class Integrator, bool Age>
 int run(const options& o) {
-  using sys_t = simulation<Law, boundary::lees_edwards, Integrator, features<0, false, false, Age>>;
+  using sys_t = simulation<Law, boundary::lees_edwards, Integrator, features<scene_features{.track_age = Age}>>;
   sys_t s;
   bench::setup_shear(s, o.scene, o.tile);
   s.initialize();

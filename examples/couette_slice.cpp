@@ -33,10 +33,10 @@ namespace {
 
 using namespace rheodem;
 using system_t = simulation<contact::linear_spring_dashpot, boundary::couette_box, integrate::velocity_verlet,
-                            features<3, true, false, true>>;
+                            features<scene_features{.walls = 3, .gravity = true}>>;
 // --closed: two y-walls, x and z periodic, no gravity
 using closed_system_t = simulation<contact::linear_spring_dashpot, boundary::closed_gap_box,
-                                   integrate::velocity_verlet, features<2, false, false, true>>;
+                                   integrate::velocity_verlet, features<scene_features{.walls = 2}>>;
 
 struct run_plan {
   double time = 40;          // simulated time after settling [t0]

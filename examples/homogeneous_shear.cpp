@@ -74,7 +74,7 @@ struct protocol {
 
 template <class Law, class Integrator>
 struct shear_run {
-  using sim_t = simulation<Law, boundary::lees_edwards, Integrator, features<0, false, false, true>>;
+  using sim_t = simulation<Law, boundary::lees_edwards, Integrator, features<>>;
   sim_t sim;
   measure::sampler<sim_t> sampler;
   measure::time_average averages;

@@ -23,6 +23,7 @@
 #include "rheodem/contact/spring_dashpot.hpp"
 #include "rheodem/contact/wall_loop.hpp"
 #include "rheodem/core/error.hpp"
+#include "rheodem/core/features.hpp"
 #include "rheodem/core/message.hpp"
 #include "rheodem/core/particles.hpp"
 #include "rheodem/integrate/velocity_verlet.hpp"
@@ -30,15 +31,6 @@
 #include "rheodem/neighbor/verlet_list.hpp"
 
 namespace rheodem {
-
-/// Compile-time features of a scene.
-template <std::size_t Walls = 0, bool Gravity = false, bool ExternalDamping = false, bool TrackAge = true>
-struct features {
-  static constexpr std::size_t walls = Walls;
-  static constexpr bool gravity = Gravity;
-  static constexpr bool external_damping = ExternalDamping;
-  static constexpr bool track_age = TrackAge;
-};
 
 namespace detail {
 /// Whether an integrator's force evaluation sees other velocities than its drift (then it

@@ -47,7 +47,7 @@ template <class Integrator>
 pair_state run_pair(double y0, double offset0, int steps, pair_options o = {}) {
   const double L = 6;
   using law = contact::linear_spring_dashpot;
-  simulation<law, boundary::lees_edwards, Integrator, features<0, false, false, true>> s;
+  simulation<law, boundary::lees_edwards, Integrator, features<>> s;
   s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, o.gdot);
   s.box.offset = offset0;
   const double kn = 2e5;
@@ -120,7 +120,7 @@ TEST_CASE_TEMPLATE("a pair at rest in the streaming flow is sheared the right wa
   const double L = 6, gdot = 1.0;
   for (const double y0 : {2.5, 5.6}) {
     CAPTURE(y0);
-    simulation<contact::linear_spring_dashpot, boundary::lees_edwards, Integrator, features<0, false, false, true>> s;
+    simulation<contact::linear_spring_dashpot, boundary::lees_edwards, Integrator, features<>> s;
     s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, gdot);
     s.box.offset = 1.7;
     const double kn = 2e5;
@@ -173,7 +173,7 @@ TEST_CASE("SLLOD: a free particle keeps its lab velocity, and jumps by the Lees-
   // the offset. Guards the sign of the SLLOD term (a flipped sign gives ċ_x = +γ̇ c_y).
   const double L = 6, gdot = 0.7, cy = 2.0;
   simulation<contact::linear_frictionless, boundary::lees_edwards, integrate::velocity_verlet,
-             features<0, false, false, false>> s;
+             features<scene_features{.track_age = false}>> s;
   s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, gdot);
   s.contact = {1e4, 0, 0, 0, 0};
   s.dt = 1e-3;
@@ -204,7 +204,7 @@ TEST_CASE("SLLOD: an ideal gas heats at dK/dt = -gdot sum m c_x c_y") {
   // SLLOD kicks integrate this exactly (c_y constant over each kick).
   const double L = 10, gdot = 1.3;
   simulation<contact::linear_frictionless, boundary::lees_edwards, integrate::velocity_verlet,
-             features<0, false, false, false>> s;
+             features<scene_features{.track_age = false}>> s;
   s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, gdot);
   s.contact = {1e4, 0, 0, 0, 0};
   s.dt = 1e-3;
@@ -233,7 +233,7 @@ TEST_CASE("SLLOD: an ideal gas heats at dK/dt = -gdot sum m c_x c_y") {
 TEST_CASE("dilute elastic gas under Lees–Edwards shear develops and keeps u_x = γ̇ (y − y_c)") {
   const double L = 10, nu = 0.2, gdot = 1.0;
   simulation<contact::linear_frictionless, boundary::lees_edwards, integrate::velocity_verlet,
-             features<0, false, false, false>> s;
+             features<scene_features{.track_age = false}>> s;
   s.box = boundary::lees_edwards({0, 0, 0}, {L, L, L}, gdot);
   packing_params pp;
   pp.solid_fraction = nu;

@@ -156,7 +156,7 @@ TEST_CASE("JKR: two spheres that separate pull off at (3/2) pi w R*, and hold be
 
 TEST_CASE("JKR: a sphere resting on an adhesive floor has Johnson's contact radius under its weight") {
   using floor_box = boundary::orthogonal_box<true, true, false>;
-  simulation<contact::jkr, floor_box, integrate::velocity_verlet, features<1, true, false, false>> s;
+  simulation<contact::jkr, floor_box, integrate::velocity_verlet, features<scene_features{.walls = 1, .gravity = true, .track_age = false}>> s;
   s.box = floor_box({0, 0, 0}, {4, 4, 4});
   contact::jkr_params p;
   p.E_star = 1e5;
@@ -185,7 +185,7 @@ TEST_CASE("JKR: a sphere resting on an adhesive floor has Johnson's contact radi
 TEST_CASE("rolling resistance: a sphere rolling on a floor decelerates at (5/7) mu_r g") {
   using law = contact::with_rolling<contact::linear_spring_dashpot>;
   using floor_box = boundary::orthogonal_box<true, true, false>;
-  simulation<law, floor_box, integrate::velocity_verlet, features<1, true, false, false>> s;
+  simulation<law, floor_box, integrate::velocity_verlet, features<scene_features{.walls = 1, .gravity = true, .track_age = false}>> s;
   s.box = floor_box({0, 0, 0}, {6, 6, 6});
   const double kn = 2e5, mu = 0.5, mu_r = 0.05, g = 1.0, v0 = 1.0, a = 0.5, m = 1.0;
   law::params p;

@@ -157,7 +157,7 @@ struct rigid_rotation {
 }  // namespace
 
 TEST_CASE("a touching pair rotating as one body keeps u_t in the tangent plane and |F_t| constant") {
-  simulation<contact::linear_spring_dashpot, boundary::periodic_box, rigid_rotation, features<0, false, false, true>> s;
+  simulation<contact::linear_spring_dashpot, boundary::periodic_box, rigid_rotation, features<>> s;
   s.box = boundary::periodic_box({0, 0, 0}, {6, 6, 6});
   const double kn = 1e4, delta = 1e-8, u0 = 1e-3;
   s.contact = {kn, contact::default_kt(kn), 0, 0, 1e6};  // μ so large that the contact stays stuck

@@ -13,9 +13,9 @@
 using namespace rheodem;
 using cs = boundary::couette_slice;
 using closed_t = simulation<contact::linear_spring_dashpot, boundary::closed_gap_box, integrate::velocity_verlet,
-                            features<2, false, false, true>>;
+                            features<scene_features{.walls = 2}>>;
 using open_t = simulation<contact::linear_spring_dashpot, boundary::couette_box, integrate::velocity_verlet,
-                          features<3, true, false, true>>;
+                          features<scene_features{.walls = 3, .gravity = true}>>;
 
 namespace {
 

@@ -13,7 +13,7 @@
 using namespace rheodem;
 using cs = boundary::couette_slice;
 using system_t = simulation<contact::linear_spring_dashpot, boundary::couette_box, integrate::velocity_verlet,
-                            features<3, true, false, true>>;
+                            features<scene_features{.walls = 3, .gravity = true}>>;
 
 namespace {
 

@@ -13,7 +13,7 @@ TEST_CASE("docs/api.md tour") {
   using sim_t = simulation<contact::linear_spring_dashpot,      // Silbert linear law with friction
                            boundary::lees_edwards,              // homogeneous shear (SLLOD)
                            integrate::velocity_verlet,          // LAMMPS nve/sphere style
-                           features<0, false, false, true>>;    // no walls/gravity/damping; OP on
+                           features<>>;    // no walls/gravity/damping; OP on
   sim_t sim;
 
   // 2. Set it up: here the thesis' scene (k* = 1e5, e = 0.7, dt = t_c/50) in a small box.

@@ -136,7 +136,7 @@ TEST_CASE_TEMPLATE("elastic frictionless gas: energy error bounded and ∝ dt²"
                    integrate::velocity_verlet, integrate::leapfrog) {
   const double L = 8;
   auto max_energy_error = [&](double fraction) {
-    simulation<contact::linear_frictionless, boundary::periodic_box, Integrator, features<0, false, false, false>> s;
+    simulation<contact::linear_frictionless, boundary::periodic_box, Integrator, features<scene_features{.track_age = false}>> s;
     s.box = boundary::periodic_box({0, 0, 0}, {L, L, L});
     packing_params pp;
     pp.solid_fraction = 0.3;

@@ -30,7 +30,7 @@ TEST_CASE_TEMPLATE("oblique impact in gross sliding: Δv_t = μ(1+e)v_n and Δω
   // Clipped normal force, so that ∫|F_n| dt equals the normal impulse m(1 + e')v_n exactly
   // (unclipped, the attractive tail adds a few per cent to ∫|F_n| — see the second check).
   using law = contact::spring_dashpot<contact::linear_shape, true, true>;
-  simulation<law, floor_box, Integrator, features<1, false, false, false>> s;
+  simulation<law, floor_box, Integrator, features<scene_features{.walls = 1, .track_age = false}>> s;
   s.box = floor_box({0, 0, 0}, {6, 6, 6});
   const double kn = 2e5, e = 0.7, mu = 0.3, vn = 1.0, vt = 5.0, a = 0.5;
   s.contact = {kn, contact::default_kt(kn), 0, 0, 0};
@@ -52,7 +52,7 @@ TEST_CASE_TEMPLATE("oblique impact in gross sliding: Δv_t = μ(1+e)v_n and Δω
 
 TEST_CASE("sphere sliding on a frictional floor ends rolling at 5/7 v0 after 2 v0/(7 μ g)") {
   using law = contact::linear_spring_dashpot;
-  simulation<law, floor_box, integrate::leapfrog, features<1, true, false, false>> s;
+  simulation<law, floor_box, integrate::leapfrog, features<scene_features{.walls = 1, .gravity = true, .track_age = false}>> s;
   s.box = floor_box({0, 0, 0}, {6, 6, 6});
   const double kn = 2e5, mu = 0.4, g = 1.0, v0 = 1.0, a = 0.5, m = 1.0;
   s.contact = {kn, contact::default_kt(kn), 0, 0, 0};

@@ -21,7 +21,7 @@ using namespace rheodem;
 namespace {
 
 template <class Law>
-using gas_sim = simulation<Law, boundary::periodic_box, integrate::velocity_verlet, features<0, false, false, false>>;
+using gas_sim = simulation<Law, boundary::periodic_box, integrate::velocity_verlet, features<scene_features{.track_age = false}>>;
 
 /// A granular gas at ν = 0.3 in a 6 d periodic box, unit-variance velocities, k_n = 1e4.
 template <class Sim>

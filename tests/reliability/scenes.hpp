@@ -32,7 +32,7 @@ void setup_small_shear(Sim& s, std::uint64_t seed = 7, double nu = 0.6) {
 
 using walled_box = boundary::orthogonal_box<true, false, false>;
 template <class Integrator>
-using walled_sim = simulation<contact::linear_spring_dashpot, walled_box, Integrator, features<3, true, false, true>>;
+using walled_sim = simulation<contact::linear_spring_dashpot, walled_box, Integrator, features<scene_features{.walls = 3, .gravity = true}>>;
 
 /// A miniature Couette slice: periodic in x, walls at y = 0 (moving in x) and y = 6, a floor at
 /// z = 0, gravity −z; particles start on a loose lattice with random velocities and rain down.

@@ -104,7 +104,7 @@ struct couette_slice {
   template <class Sys>
   void install(Sys& s) const {
     static_assert(Sys::n_walls == wall_count || Sys::n_walls == closed_wall_count,
-                  "the Couette slice needs a simulation with features<3, ...> (or <2, ...> for the closed gap)");
+                  "the Couette slice needs a simulation with features<scene_features{.walls = 3, ...}> (2 walls for the closed gap)");
     validate();
     const auto w = walls();
     if constexpr (Sys::n_walls == wall_count) {
@@ -122,7 +122,7 @@ struct couette_slice {
   template <class Sys>
   void set_motion(Sys& s, double vx_, double vz_) {
     static_assert(Sys::n_walls == wall_count || Sys::n_walls == closed_wall_count,
-                  "the Couette slice needs a simulation with features<3, ...> (or <2, ...> for the closed gap)");
+                  "the Couette slice needs a simulation with features<scene_features{.walls = 3, ...}> (2 walls for the closed gap)");
     detail::require_finite("vx", vx_);
     detail::require_finite("vz", vz_);
     vx = vx_;

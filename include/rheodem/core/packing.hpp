@@ -86,7 +86,7 @@ particles make_packing(const Box& box, const packing_params& in, packing_report*
   const double scale = std::cbrt(target_vol / vol);
   for (double& d : diam) d *= scale;
 
-  using sys_t = simulation<detail::packing_law, Box, integrate::velocity_verlet, features<0, false, false, false>>;
+  using sys_t = simulation<detail::packing_law, Box, integrate::velocity_verlet, features<scene_features{.track_age = false}>>;
   sys_t s;
   s.box = box;
   s.contact.kn = 1.0;

@@ -94,7 +94,7 @@ binary_collision_result binary_collision(const binary_collision_params& in, cons
   if constexpr (requires { Law::pull_off_force(contact, a, a); }) out.pull_off_force_analytic = Law::pull_off_force(contact, a, a);
 
   using box_t = boundary::orthogonal_box<false, false, false>;
-  simulation<Law, box_t, Integrator, features<0, false, false, false>> s;
+  simulation<Law, box_t, Integrator, features<scene_features{.track_age = false}>> s;
   s.box = box_t({-4 * in.d, -4 * in.d, -2 * in.d}, {4 * in.d, 4 * in.d, 2 * in.d});
   s.contact = contact;
   s.dt = out.dt;

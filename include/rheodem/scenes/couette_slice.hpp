@@ -189,7 +189,7 @@ template <class Sys>
 boundary::couette_slice setup_couette_slice(Sys& s, const couette_slice_params& p,
                                             packing_report* report = nullptr) {
   static_assert(Sys::features_type::gravity || Sys::n_walls == boundary::couette_slice::closed_wall_count,
-                "the open-top Couette slice needs gravity (features<3, true, ...>)");
+                "the open-top Couette slice needs gravity (features<scene_features{.walls = 3, .gravity = true}>)");
   p.validate();
   const boundary::couette_slice g = couette_geometry(p);
   s.contact = couette_particle_contact(p);
@@ -376,7 +376,7 @@ public:
 
   template <class Sys>
   void sample(const Sys& s) {
-    static_assert(Sys::record::tracked, "the order parameter needs contact ages (features<..., TrackAge = true>)");
+    static_assert(Sys::record::tracked, "the order parameter needs contact ages (scene_features::track_age)");
     const auto& p = s.parts;
     // closed gap: the height is the periodic length L_z
     const double H = stress_height(geometry, p, bed_threshold, bed_bin, scratch_);

@@ -36,7 +36,7 @@ stuck_oscillation_result stuck_oscillation(double steps_per_period, double perio
   rheodem::detail::require_closed("steps_per_period", steps_per_period, 8.0, 1e7);
   rheodem::detail::require_positive("periods", periods);
   using floor_box = boundary::orthogonal_box<true, true, false>;
-  simulation<contact::linear_spring_dashpot, floor_box, Integrator, features<1, true, false, true>> s;
+  simulation<contact::linear_spring_dashpot, floor_box, Integrator, features<scene_features{.walls = 1, .gravity = true}>> s;
   s.box = floor_box({0, 0, 0}, {6, 6, 6});
   const double kn = 2e5, m = 1.0, a = 0.5, g = 1.0, v0 = 1e-3, mu = 100;
   s.contact = {kn, contact::default_kt(kn), 0, 0, mu};
