@@ -16,5 +16,5 @@ prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
 cmake -S tests/consumer -B "$prefix/consumer-build" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
-cmake --build "$prefix/consumer-build" -j "$jobs" >/dev/null
+cmake --build "$prefix/consumer-build" -j "$jobs"
 "$prefix/consumer-build/consumer"

@@ -18,6 +18,7 @@
 
 #include "rheodem/boundary/plane_wall.hpp"
 #include "rheodem/contact/collision.hpp"
+#include "rheodem/contact/for_each_contact.hpp"
 #include "rheodem/contact/force_loop.hpp"
 #include "rheodem/contact/law.hpp"
 #include "rheodem/contact/spring_dashpot.hpp"
@@ -93,8 +94,26 @@ public:
     validate();
     rebuild();
     compute_forces<false>();
+    form_initial_contacts();
     integrator.reset(parts, dt);
     initialized_ = true;
+  }
+
+  /// A law that reaches beyond contact holds a contact once formed: the pairs (and wall contacts)
+  /// touching at t = 0 are formed at t = 0, so a pair that starts in contact and separates on the
+  /// first step stays held. The evaluate-only pass above writes no records (their age and
+  /// history start at the first step); the touching flag is all that is set here, so calling
+  /// initialize() again changes nothing. For contact-only laws the flag has no effect before the
+  /// first step, which sets it.
+  void form_initial_contacts() {
+    if constexpr (contact::law_detail::reaches_beyond_contact<Law>()) {
+      contact::for_each_contact(*this, [&](std::size_t, std::size_t, std::size_t k, const contact::geometry&) {
+        records[k].touching = true;
+      });
+      contact::for_each_wall_contact(*this, [&](std::size_t i, std::size_t w, const contact::geometry&) {
+        wall_records[i][w].touching = true;
+      });
+    }
   }
 
   /// Advance one step. With Sample = true the per-contact sample buffers are filled.

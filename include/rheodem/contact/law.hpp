@@ -40,6 +40,7 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "rheodem/contact/lanes.hpp"
 #include "rheodem/core/vec3.hpp"
@@ -168,6 +169,18 @@ concept contact_law =
       { L::collision_time(p, x, x) } -> std::convertible_to<double>;
       { L::max_stiffness(p, x, x) } -> std::convertible_to<double>;
     };
+
+/// Visit the parameters of a const params object read-only, f(name, const double&): a law writes
+/// one non-const for_each_field (the contract); readers such as checkpoints need no second one.
+template <class Params, class F>
+void for_each_param(const Params& p, F&& f) {
+  if constexpr (requires { p.for_each_field([](const char*, const double&) {}); }) {
+    p.for_each_field(f);
+  } else {
+    // for_each_field only hands out references; nothing is written through them here
+    const_cast<Params&>(p).for_each_field([&](const char* name, double& v) { f(name, std::as_const(v)); });
+  }
+}
 
 /// A law's full name (its `name`, or `full_name()` for a composite such as with_rolling<Law>).
 template <class L>

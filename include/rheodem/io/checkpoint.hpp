@@ -266,7 +266,7 @@ Record read_record(byte_reader& rd) {
 /// Contact parameters: every field the parameter type lists (for_each_field), in its order.
 template <class Params>
 void write_params(byte_writer& w, const Params& p) {
-  p.for_each_field([&](const char*, const auto& v) { w.value(v); });
+  contact::for_each_param(p, [&](const char*, const auto& v) { w.value(v); });
 }
 template <class Params>
 Params read_params(byte_reader& r) {

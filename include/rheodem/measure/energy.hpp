@@ -30,6 +30,7 @@
 #include <cstddef>
 #include <type_traits>
 
+#include "rheodem/contact/for_each_contact.hpp"
 #include "rheodem/contact/spring_dashpot.hpp"
 #include "rheodem/core/error.hpp"
 #include "rheodem/core/vec3.hpp"
@@ -118,47 +119,28 @@ power_terms powers(const Sim& s) {
 
 }  // namespace detail
 
-/// Stored energies of the current state (contacts from the neighbour list and the records).
+/// Stored energies of the current state: the contacts are those the force loop counts as
+/// interacting (contact/for_each_contact.hpp), particle pairs and walls.
 template <class Sim>
 energy_terms energy(const Sim& s) {
   using Law = typename Sim::law_type;
   const auto& p = s.parts;
   energy_terms e;
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
     e.kinetic += 0.5 * p.mass[i] * norm2(p.velocity[i]);
     e.rotational += 0.5 / p.inv_inertia[i] * norm2(p.omega[i]);
     if constexpr (Sim::features_type::gravity) e.gravitational -= p.mass[i] * dot(s.gravity.g, p.position[i]);
-    if (s.nlist.particle_count() == n)
-      for (std::uint32_t k = s.nlist.offsets[i]; k < s.nlist.offsets[i + 1]; ++k) {
-        const std::uint32_t j = s.nlist.partner[k];
-        const vec3 r = p.position[i] - (p.position[j] + s.box.image_shift(s.nlist.image[k]));
-        const double rsum = p.radius[i] + p.radius[j], delta = rsum - norm(r);
-        bool active = delta > 0;
-        if constexpr (Sim::record::stores)
-          active = active || (k < s.records.size() && s.records[k].touching);  // laws that reach beyond contact
-        if (!active) continue;
-        contact::geometry g{};
-        g.n = (1.0 / norm(r)) * r, g.delta = delta, g.d = rsum, g.ai = p.radius[i], g.aj = p.radius[j];
-        e.elastic_normal += Law::normal_energy(s.contact, g);
-        if constexpr (Sim::record::stores)
-          if (k < s.records.size()) e.elastic_tangential += Law::history_energy(s.contact, g, s.records[k].history());
-      }
-    if constexpr (Sim::n_walls > 0)
-      for (std::size_t w = 0; w < Sim::n_walls; ++w) {
-        const auto& wall = s.walls[w];
-        const double delta = p.radius[i] - wall.gap(p.position[i]);
-        bool active = delta > 0;
-        if constexpr (Sim::record::stores) active = active || (i < s.wall_records.size() && s.wall_records[i][w].touching);
-        if (!active) continue;
-        contact::geometry g{};
-        g.n = wall.normal(), g.delta = delta, g.d = 2 * p.radius[i], g.ai = p.radius[i], g.aj = contact::wall_radius;
-        e.elastic_normal += Law::normal_energy(wall.params, g);
-        if constexpr (Sim::record::stores)
-          if (i < s.wall_records.size())
-            e.elastic_tangential += Law::history_energy(wall.params, g, s.wall_records[i][w].history());
-      }
   }
+  contact::for_each_contact(s, [&](std::size_t, std::size_t, std::size_t k, const contact::geometry& g) {
+    e.elastic_normal += Law::normal_energy(s.contact, g);
+    if constexpr (Sim::record::stores)
+      if (k < s.records.size()) e.elastic_tangential += Law::history_energy(s.contact, g, s.records[k].history());
+  });
+  contact::for_each_wall_contact(s, [&](std::size_t i, std::size_t w, const contact::geometry& g) {
+    e.elastic_normal += Law::normal_energy(s.walls[w].params, g);
+    if constexpr (Sim::record::stores)
+      if (i < s.wall_records.size()) e.elastic_tangential += Law::history_energy(s.walls[w].params, g, s.wall_records[i][w].history());
+  });
   return e;
 }
 
