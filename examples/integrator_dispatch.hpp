@@ -2,26 +2,36 @@
 // the compile-time policies (the one place where a run-time choice meets the templates).
 #pragma once
 
+#include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "rheodem/contact/spring_dashpot.hpp"
-#include "rheodem/integrate/gear.hpp"
-#include "rheodem/integrate/leapfrog.hpp"
-#include "rheodem/integrate/symplectic_euler.hpp"
-#include "rheodem/integrate/velocity_verlet.hpp"
+#include "rheodem/integrate/all.hpp"
 
 namespace rheodem::cli {
 
-inline const std::vector<std::string> integrator_names{"velocity_verlet", "leapfrog", "gear", "symplectic_euler"};
+/// The --integrator choices: the names the integrators give themselves (integrate/all.hpp).
+inline const std::vector<std::string> integrator_names = integrate::all::names();
 inline const std::vector<std::string> contact_names{"linear", "hertz"};
 
-/// Calls f.template operator()<Law, Integrator>() for the named integrator.
+/// Calls f.template operator()<Law, Integrator>() for the named integrator (velocity Verlet for
+/// a name that is none of them; the command lines have checked it against integrator_names).
 template <class Law, class F>
 decltype(auto) dispatch_integrator(const std::string& integrator, F&& f) {
-  if (integrator == "leapfrog") return f.template operator()<Law, integrate::leapfrog>();
-  if (integrator == "gear") return f.template operator()<Law, integrate::gear>();
-  if (integrator == "symplectic_euler") return f.template operator()<Law, integrate::symplectic_euler>();
-  return f.template operator()<Law, integrate::velocity_verlet>();
+  using result = decltype(f.template operator()<Law, integrate::velocity_verlet>());
+  if constexpr (std::is_void_v<result>) {
+    if (!integrate::all::visit(integrator, [&]<class I>() { f.template operator()<Law, I>(); }))
+      f.template operator()<Law, integrate::velocity_verlet>();
+  } else {
+    std::optional<result> out;
+    if (!integrate::all::visit(integrator, [&]<class I>() { out.emplace(f.template operator()<Law, I>()); }))
+      out.emplace(f.template operator()<Law, integrate::velocity_verlet>());
+    result r = std::move(*out);  // by value: decltype(auto) of std::move(*out) would be a dangling result&&
+    return r;
+  }
 }
 
 /// Calls f.template operator()<Law, Integrator>() for the named pair (the spring–dashpot laws).

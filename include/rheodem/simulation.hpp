@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "rheodem/boundary/plane_wall.hpp"
+#include "rheodem/boundary/boundary.hpp"
 #include "rheodem/contact/collision.hpp"
 #include "rheodem/contact/for_each_contact.hpp"
 #include "rheodem/contact/force_loop.hpp"
@@ -27,6 +28,7 @@
 #include "rheodem/core/features.hpp"
 #include "rheodem/core/message.hpp"
 #include "rheodem/core/particles.hpp"
+#include "rheodem/integrate/integrator.hpp"
 #include "rheodem/integrate/velocity_verlet.hpp"
 #include "rheodem/neighbor/pair_history.hpp"
 #include "rheodem/neighbor/verlet_list.hpp"
@@ -47,7 +49,7 @@ template <bool On> struct damping_coefficient { static constexpr bool enabled = 
 template <> struct damping_coefficient<true> { static constexpr bool enabled = true; double b = 0; };
 }  // namespace detail
 
-template <contact::contact_law Law, class Boundary, class Integrator = integrate::velocity_verlet,
+template <contact::contact_law Law, boundary::boundary Boundary, integrate::integrator Integrator = integrate::velocity_verlet,
           class Features = features<>>
 class simulation {
 public:
@@ -172,13 +174,11 @@ public:
     return Law::collision_time(contact, 0.5 * m, 2 * a);
   }
 
-  /// Largest stable ω dt of the integrator on an undamped spring (von Neumann analysis of the
-  /// policies' own step maps, tests/reliability/stability_test.cpp): 2 for velocity Verlet,
-  /// leapfrog and symplectic Euler (exact); Gear-5 turns strongly unstable at ω dt = 1.106
-  /// (below that it grows by at most 2.3 % per period, which any contact damping absorbs).
-  static constexpr double stability_limit() noexcept {
-    return Integrator::order >= 4 ? 1.1 : 2.0;
-  }
+  /// Largest stable ω dt of the integrator on an undamped spring, as the integrator states it
+  /// (integrate/integrator.hpp; checked against the von Neumann analysis of each step map in
+  /// tests/reliability/guard_test.cpp): 2 for velocity Verlet, leapfrog and symplectic Euler,
+  /// 1.1 for Gear-5.
+  static constexpr double stability_limit() noexcept { return Integrator::stability_limit; }
 
   /// How far beyond contact the law interacts between the largest particles (0 for contact-only
   /// laws): the neighbour list's reach.

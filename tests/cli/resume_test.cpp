@@ -101,3 +101,32 @@ TEST_CASE("couette_slice --closed: resume from the final checkpoint of a run to 
   // height: its checkpoint must carry both.
   check_resume("couette_slice", "--closed --box 5 --nu0 0.58 --warmup 0.2 --shear-rate 0.5", "--time 0.5", "--time 1.0");
 }
+
+namespace {
+double json_number(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\":");
+  REQUIRE(at != std::string::npos);
+  return std::stod(json.substr(at + key.size() + 3));
+}
+}  // namespace
+
+// The examples' run-time choice of law and integrator (examples/integrator_dispatch.hpp) reaches
+// the templates and brings the result back: every (--contact, --integrator) pair reports the
+// analytic restitution and contact time. (A dispatch that returned a dangling result printed
+// zeros and passed every other test.) Tolerance: at the default dt = t_c/50 and e = 0.7 the
+// restitution error is ≤ 0.4 % (velocity Verlet, whose damping lags by dt/2; docs/physics.md), so
+// 1 % fails for any scheme that is wrong, and the contact time's error is below 2 % for all.
+TEST_CASE("binary_collision: every --contact and --integrator gives the analytic restitution") {
+  const std::string exe = example("binary_collision");
+  for (const std::string contact : {"linear", "hertz"})
+    for (const std::string integrator : {"velocity_verlet", "leapfrog", "gear", "symplectic_euler"}) {
+      INFO(contact << " " << integrator);
+      const auto [status, json] = run(exe + " --contact " + contact + " --integrator " + integrator + " --e 0.7 --json");
+      REQUIRE(status == 0);
+      CHECK(json.find("\"integrator\":\"" + integrator + "\"") != std::string::npos);
+      const double e = json_number(json, "restitution"), e0 = json_number(json, "restitution_analytic");
+      CHECK(e0 == doctest::Approx(0.7).epsilon(1e-12));
+      CHECK(e == doctest::Approx(e0).epsilon(0.01));
+      CHECK(json_number(json, "contact_time") == doctest::Approx(json_number(json, "contact_time_analytic")).epsilon(0.02));
+    }
+}

@@ -128,6 +128,9 @@ namespace {
 /// pair that rotates as one body. A user-written policy, as docs/api.md allows.
 struct rigid_rotation {
   static constexpr int order = 2;
+  static constexpr int normal_order = 2, tangential_order = 2;  // exact motion: no error at all
+  static constexpr double stability_limit = 1e300;              // prescribed, never unstable
+  static constexpr bool separate_step_velocity = false;
   static constexpr const char* name = "rigid_rotation";
   vec3 c{3, 3, 3};
   double Omega = 0;

@@ -31,6 +31,9 @@ class gear {
 public:
   static constexpr int order = 4;
   static constexpr const char* name = "gear";
+  static constexpr int normal_order = 1;      // restitution of a damped impact (docs/physics.md)
+  static constexpr int tangential_order = 2;  // a long stuck contact
+  static constexpr double stability_limit = 1.1;  // ω dt (Gear-5 turns strongly unstable at ω dt = 1.106; below it grows by at most 2.3 % per period, which any contact damping absorbs)
   /// The step's mean velocities (the chord of the predictor) differ from the predicted ones.
   static constexpr bool separate_step_velocity = true;
   const vec3* step_velocity() const noexcept { return step_v_.data(); }

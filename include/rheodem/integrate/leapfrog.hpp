@@ -23,6 +23,9 @@ class leapfrog {
 public:
   static constexpr int order = 2;
   static constexpr const char* name = "leapfrog";
+  static constexpr int normal_order = 2;      // restitution of a damped impact (docs/physics.md)
+  static constexpr int tangential_order = 2;  // a long stuck contact
+  static constexpr double stability_limit = 2.0;  // ω dt (the positions are velocity Verlet's)
   /// The drift velocities differ from the (predicted) velocities the force sees.
   static constexpr bool separate_step_velocity = true;
   const vec3* step_velocity() const noexcept { return half_.data(); }

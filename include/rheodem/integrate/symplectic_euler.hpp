@@ -11,6 +11,9 @@ namespace rheodem::integrate {
 struct symplectic_euler {
   static constexpr int order = 1;
   static constexpr const char* name = "symplectic_euler";
+  static constexpr int normal_order = 1;      // restitution of a damped impact (docs/physics.md)
+  static constexpr int tangential_order = 1;  // a long stuck contact
+  static constexpr double stability_limit = 2.0;  // ω dt (the same step map as velocity Verlet for positions)
   /// The drift used v_n, which is also what the force sees.
   static constexpr bool separate_step_velocity = false;
 

@@ -14,6 +14,9 @@ namespace rheodem::integrate {
 struct velocity_verlet {
   static constexpr int order = 2;
   static constexpr const char* name = "velocity_verlet";
+  static constexpr int normal_order = 1;      // restitution of a damped impact (docs/physics.md)
+  static constexpr int tangential_order = 2;  // a long stuck contact
+  static constexpr double stability_limit = 2.0;  // ω dt (exact: the leapfrog map of an undamped spring is stable for ω dt < 2)
   /// The velocities of the drift are the ones the force sees (particles::velocity/omega).
   static constexpr bool separate_step_velocity = false;
 
