@@ -7,7 +7,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build-asan}
 jobs=${JOBS:-$(nproc)}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRHEODEM_SANITIZE=ON -DRHEODEM_BUILD_TESTS=ON \
+# -O1 -g1 (ASan's recommended level; line tables for the reports): a test TU compiles 2.9x faster
+# and in 40 % less memory than at RelWithDebInfo's -O2 -g (measured on energy_test.cpp: 48 vs
+# 139 s, 0.63 vs 1.09 GB), which is most of this script's time.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+      -DRHEODEM_SANITIZE=ON -DRHEODEM_BUILD_TESTS=ON \
       -DRHEODEM_BUILD_EXAMPLES=ON -DRHEODEM_BUILD_BENCH=OFF ${CMAKE_ARGS:-}
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -308,7 +308,7 @@ public:
 
 private:
   void validate() const {
-    contact.validate();
+    contact.validate("contact");  // a law's validate(who) need not default `who`
     for (const auto& w : walls) w.validate();
     detail::require_positive("dt", dt);
     if (parts.size() == 0) throw configuration_error("the system has no particles");

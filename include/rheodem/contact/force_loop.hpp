@@ -110,7 +110,7 @@ struct listed_pair {
 
 /// Whether a listed pair interacts: it overlaps, or — for a law that reaches beyond contact — it
 /// was interacting and has not separated by more than the law's range (the touching predicate of
-/// the contract; a new contact always forms at δ ≥ 0).
+/// the contract; a new contact always forms on overlap, δ > 0).
 template <class Law, class Record>
 [[gnu::always_inline]] inline bool interacting(const listed_pair& pair, const Record& rec, const typename Law::params& p,
                                                double ai, double aj) noexcept {

@@ -26,7 +26,7 @@
 //                                  contacts at once; otherwise the scalar loop runs it;
 //   range(params, a_i, a_j) > 0    with reaches_beyond_contact: the law still acts on a touching
 //                                  pair that has separated by less than the range (cohesion with
-//                                  hysteresis); new contacts still form at δ ≥ 0.
+//                                  hysteresis); new contacts still form only on overlap, δ > 0.
 // The same law serves particle–particle and particle–wall contacts (boundary/plane_wall.hpp):
 // against a wall a_j = +∞ and ω_j = 0.
 //

@@ -1,5 +1,5 @@
 // rheodem/integrate/all.hpp — the library's integrators as one list: the examples' --integrator
-// choices and the tests that run every integrator iterate over it. A user's integrator needs none
+// choices are read from it (examples/integrator_dispatch.hpp). A user's integrator needs none
 // of this (it is a template argument of simulation); adding one here makes it a choice of the
 // example programs.
 #pragma once
