@@ -3,8 +3,9 @@
 
     python3 scripts/reproduce.py [--preset quick|full] [--out DIR] [--jobs N] [STUDY ...]
 
-Studies (default: all): op_nu, op_kstar, pte, fits, rop_kt, models, couette, couette_params,
-couette_op_nu (not in the quick preset).
+Studies (default: all but heldout): op_nu, op_kstar, pte, fits, rop_kt, models, couette,
+couette_params, couette_op_nu (not in the quick preset); heldout (the closures' out-of-sample
+states, validation/heldout/design.csv; only when named).
 Each DEM point runs one example program (build/examples/homogeneous_shear or couette_slice,
 `--json`) and its JSON result is cached under OUT/runs/: a killed sweep resumes where it stopped
 (points already done are not rerun; a point whose example supports --resume continues from its
@@ -364,9 +365,26 @@ def study_couette_op_nu(R, P):
     return rows
 
 
+def study_heldout(R, P):
+    """The out-of-sample states (validation/heldout/design.csv, scripts/heldout_design.py): fixed
+    before any calibration, never fitted on; the closures are judged on them. Only on request
+    (not in the default list): 42 states, hours in the 14 d box."""
+    with open(os.path.join(ROOT, "validation", "heldout", "design.csv")) as f:
+        design = list(csv.DictReader(f))
+    pts = [(float(d["nu"]), float(d["mu"]), float(d["kstar"]), float(d["e"])) for d in design]
+    res = R.run_all("heldout", "homogeneous_shear", [shear_args(P, nu, mu, ks, e) for nu, mu, ks, e in pts])
+    rows = [dict(id=d["id"], kind=d["kind"], **shear_row(nu, mu, ks, e, r))
+            for d, (nu, mu, ks, e), r in zip(design, pts, res) if r]
+    write_csv(os.path.join(R.out, "heldout.csv"), rows)
+    return rows
+
+
 STUDIES = dict(op_nu=study_op_nu, op_kstar=study_op_kstar, pte=study_pte, fits=study_fits,
                rop_kt=study_rop_kt, models=study_models, couette=study_couette,
-               couette_params=study_couette_params, couette_op_nu=study_couette_op_nu)
+               couette_params=study_couette_params, couette_op_nu=study_couette_op_nu,
+               heldout=study_heldout)
+# Run only when named: the held-out states are the closures' test, not part of a reproduction.
+ON_REQUEST = {"heldout"}
 
 
 # ---- the quick preset's trend checks (CI) -----------------------------------------------------
@@ -429,7 +447,8 @@ def check_trends(out, data):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("studies", nargs="*", default=list(STUDIES), help="subset of: " + ", ".join(STUDIES))
+    ap.add_argument("studies", nargs="*", default=[s for s in STUDIES if s not in ON_REQUEST],
+                    help="subset of: " + ", ".join(STUDIES) + " (heldout only when named)")
     ap.add_argument("--preset", choices=PRESETS, default="quick")
     ap.add_argument("--out", default=None, help="output folder (default validation/<preset>)")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))

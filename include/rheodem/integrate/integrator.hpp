@@ -46,6 +46,7 @@ concept integrator = requires(I i, particles& p, const boundary::periodic_box& b
   i.pre_force(p, b, dt);
   i.post_force(p, b, dt);
   i.permute(order);
+  i.for_each_array([](auto&) {});  // checkpoints write and read its per-particle arrays
 };
 
 /// A list of integrator types (the examples' --integrator choices: integrate/all.hpp).
