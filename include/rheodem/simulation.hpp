@@ -314,9 +314,18 @@ private:
     if (parts.size() == 0) throw configuration_error("the system has no particles");
     detail::require_positive("neighbour skin", nlist.skin);
     if (!force_dt) {
-      const double m = parts.mass[0];
-      const double kmax = Law::max_stiffness(contact, 2 * parts.radius[0], overlap_limit);  // at the overlap bound
-      const double omega = std::sqrt(kmax / (0.5 * m));
+      // The stiffest contact at the overlap bound, over every particle size (a pair of equal
+      // spheres, m_eff = m/2) and every wall (m_eff = m, the wall's own parameters).
+      double omega = 0, kmax = 0;
+      auto consider = [&](double k, double meff) {
+        const double w = std::sqrt(k / meff);
+        if (w > omega) omega = w, kmax = k;
+      };
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        const double d = 2 * parts.radius[i];
+        consider(Law::max_stiffness(contact, d, overlap_limit), 0.5 * parts.mass[i]);
+        for (const auto& w : walls) consider(Law::max_stiffness(w.params, d, overlap_limit), parts.mass[i]);
+      }
       if (omega * dt > stability_limit()) {
         rheodem::detail::message_builder os;
         os << "in (0, " << stability_limit() / omega << "] (the " << Integrator::name

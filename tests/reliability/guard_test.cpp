@@ -110,6 +110,27 @@ TEST_CASE("a dt above the stability bound is refused unless forced") {
   CHECK(what.find("particle id") != std::string::npos);
 }
 
+TEST_CASE("the bound covers the walls and every particle size, not only particle 0") {
+  using floor_box = boundary::orthogonal_box<true, true, false>;
+  using Sim = simulation<contact::linear_spring_dashpot, floor_box, integrate::velocity_verlet,
+                         features<scene_features{.walls = 1}>>;
+  Sim s;
+  s.box = floor_box({0, 0, 0}, {6, 6, 6});
+  s.contact.kn = 1e5;
+  s.parts.add({2, 2, 2}, 0.5, 1.0);
+  s.parts.add({4, 4, 2}, 0.25, 0.125);  // a small sphere: m_eff 1/8 of the large pair's, ω sqrt(8) higher
+  auto wall_params = s.contact;
+  s.walls[0] = {2, 0.0, +1, {}, wall_params};
+  const double omega_large = std::sqrt(1e5 / 0.5), omega_small = std::sqrt(1e5 / 0.0625);
+  s.dt = 0.9 * 2 / omega_large;  // stable for particle 0's size only
+  CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("stability bound"), domain_error);
+  s.dt = 0.9 * 2 / omega_small;
+  CHECK_NOTHROW(s.initialize());
+  // a wall 100 times stiffer than the particles: its contact (m_eff = m) sets the bound
+  s.walls[0].params.kn = 1e7;
+  CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("stability bound"), domain_error);
+}
+
 TEST_CASE("Hertz: the bound uses the tangent stiffness at the overlap limit; Gear's bound is 1.1") {
   using Sim = simulation<contact::hertz_mindlin, boundary::lees_edwards, integrate::gear>;
   Sim s;
