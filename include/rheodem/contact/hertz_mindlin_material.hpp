@@ -1,6 +1,10 @@
 // rheodem/contact/hertz_mindlin_material.hpp — Hertz–Mindlin with material parameters: the
 // engineering community's default law (EDEM, LIGGGHTS `hertz` with `tangential history`, LAMMPS
-// `pair granular hertz/material … damping tsuji … tangential mindlin_rescale`).
+// `pair granular hertz/material … tangential mindlin_rescale`). The damping has the form of
+// LAMMPS' `damping tsuji`, but its coefficient comes from e exactly (β below); LAMMPS' tsuji
+// coefficient is a polynomial fit in e that gives e = 0.778 when asked for 0.7 (the two laws are
+// identical when LAMMPS is given the e that yields the same coefficient: docs/validation.md §8;
+// LAMMPS' exact counterpart is `damping coeff_restitution`, newer than Debian 12's LAMMPS).
 //
 // From Young's modulus E, Poisson's ratio ν and the restitution e of the contact (Di Renzo & Di
 // Maio 2004; Tsuji et al. 1992 for the damping form):
