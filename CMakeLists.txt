@@ -12,6 +12,7 @@ option(RHEODEM_BUILD_BENCH "Build the Google Benchmark microbenchmarks" OFF)
 option(RHEODEM_USE_OPENMP "Parallelise the force loop, neighbour build and integration with OpenMP" ON)
 option(RHEODEM_SANITIZE "Build tests with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(RHEODEM_BUILD_FUZZ "Build the libFuzzer targets (clang++ only)" OFF)
+option(RHEODEM_BUILD_PYTHON "Build the Python module rheodem (pybind11) into <build>/python (docs/python.md)" OFF)
 option(RHEODEM_NATIVE "Compile the project's own targets for this machine's CPU (-march=native: wider SIMD lanes in the batched force loop; binaries are not portable)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -64,6 +65,10 @@ if(RHEODEM_BUILD_BENCH)
 endif()
 if(RHEODEM_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(RHEODEM_BUILD_PYTHON)
+  enable_testing()  # ctest -R python (tests/python, pytest), also without RHEODEM_BUILD_TESTS
+  add_subdirectory(python)
 endif()
 
 # ---- install + package config: find_package(rheodem) / rheodem::rheodem ----

@@ -7,7 +7,8 @@
 // contact that stays stuck, −1 for a frictionless one) and, for the linear law,
 // tangential_restitution_analytic (Walton's stuck/sliding estimate, scenes/binary_collision.hpp);
 // with --contact jkr, pull_off_force (the largest tensile force) and pull_off_force_analytic
-// ((3/2) π w R*).
+// ((3/2) π w R*); with --spin W (initial spins ±W about z: a relative rolling without sliding),
+// spin_restitution, the relative spin after over before (changed only by a rolling resistance).
 // Law flags: linear, hertz, rolling: --kn (k_t = 2/7 k_n, γ_n from --e); rolling adds --k-roll,
 // --gamma-roll, --mu-roll; hertz-mindlin: --youngs E, --poisson NU (γ from --e, Tsuji's form);
 // jkr: --youngs E, --poisson NU, --adhesion W (work of adhesion), --gamma-n G (normal damping
@@ -31,16 +32,19 @@ int main(int argc, char** argv) {
                    "[--kn K > 0] [--dt-fraction N >= 2] [--integrator velocity_verlet|leapfrog|gear|symplectic_euler] "
                    "[--vn V > 0, 1] [--vt V >= 0, 0] [--mu MU >= 0, 0.5] [--d D > 0] [--m M > 0] "
                    "[--youngs E > 0, 2e6] [--poisson NU in [-1,0.5), 0.3] [--adhesion W >= 0, 0] [--gamma-n G >= 0, 0] "
-                   "[--k-roll K >= 0, 0.1 kn] [--gamma-roll G >= 0, 0] [--mu-roll M >= 0, 0.05] [--json]\n"
+                   "[--k-roll K >= 0, 0.1 kn] [--gamma-roll G >= 0, 0] [--mu-roll M >= 0, 0.05] [--spin W, 0] [--json]\n"
                    "Two equal spheres meet with normal approach speed vn and tangential contact-point speed vt.\n"
                    "Reports the normal restitution and contact time against (A.9)-(A.10) / Hertz, and with\n"
                    "--vt > 0 the tangential restitution beta_t = -v_t'.t/|v_t| (+1: elastic and stuck,\n"
                    "-1: frictionless). linear, hertz, rolling: k_t = 2/7 k_n, gamma_t = 0. hertz-mindlin:\n"
                    "Hertz-Mindlin from Young's modulus and Poisson's ratio (identical materials), damping from e.\n"
-                   "jkr: JKR adhesion with work of adhesion W; reports the pull-off force against (3/2) pi W R*.");
+                   "jkr: JKR adhesion with work of adhesion W; reports the pull-off force against (3/2) pi W R*.\n"
+                   "--spin W: the spheres start spinning at +W and -W about z (rolling on each other without\n"
+                   "sliding); reports spin_restitution, the relative spin after over before (rolling: cos(w_r t_c)\n"
+                   "with w_r^2 = 2 R*^2 k_roll / I while the rolling spring holds).");
   args.flag("--contact").flag("--e").flag("--kn").flag("--dt-fraction").flag("--integrator")
       .flag("--vn").flag("--vt").flag("--mu").flag("--d").flag("--m").flag("--youngs").flag("--poisson")
-      .flag("--adhesion").flag("--gamma-n").flag("--k-roll").flag("--gamma-roll").flag("--mu-roll").option("--json");
+      .flag("--adhesion").flag("--gamma-n").flag("--k-roll").flag("--gamma-roll").flag("--mu-roll").flag("--spin").option("--json");
   args.parse();
   const auto contact = args.get_string("--contact", "linear", {"linear", "hertz", "hertz-mindlin", "jkr", "rolling"});
   const auto integrator = args.get_string("--integrator", "velocity_verlet", cli::integrator_names);
@@ -53,6 +57,7 @@ int main(int argc, char** argv) {
   p.mu = args.get_double("--mu", 0.5, 0.0, 1e3);
   p.d = args.get_double("--d", 1.0, 0.0, 1e6, true, false);
   p.m = args.get_double("--m", 1.0, 0.0, 1e12, true, false);
+  p.spin = args.get_double("--spin", 0.0, -1e9, 1e9);
   const double youngs = args.get_double("--youngs", 2e6, 0.0, 1e18, true, false);
   const double poisson = args.get_double("--poisson", 0.3, -1.0, 0.5, false, true);
   const double adhesion = args.get_double("--adhesion", 0.0, 0.0, 1e12);
@@ -108,6 +113,7 @@ int main(int argc, char** argv) {
             .value("tangential_restitution_analytic", r.tangential_restitution_analytic);
       if (contact == "jkr")
         j.value("pull_off_force", r.pull_off_force).value("pull_off_force_analytic", r.pull_off_force_analytic);
+      if (p.spin != 0) j.value("spin_restitution", r.spin_restitution);
       j.value("gamma_n", r.gamma_n).value("dt", r.dt).value("steps", static_cast<long long>(r.steps)).end_object();
     } else {
       std::cout << "restitution " << r.restitution << " (analytic " << r.restitution_analytic << ")\n"
@@ -118,6 +124,7 @@ int main(int argc, char** argv) {
                   << r.tangential_restitution_analytic << ")\n";
       if (contact == "jkr")
         std::cout << "pull-off force " << r.pull_off_force << " (analytic " << r.pull_off_force_analytic << ")\n";
+      if (p.spin != 0) std::cout << "spin restitution " << r.spin_restitution << '\n';
     }
   } catch (const rheodem::error& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -2,6 +2,7 @@
 //   couette_slice --nu0 NU --mu MU --mu-wall MW --e E --shear-rate G --vz VZ --box L --time T
 //                 --seed N [--warmup W] [--json] [--threads N] [--closed] [--kstar K]
 //                 [--lammps-data FILE] [--series-interval DT]
+//                 [--vtk FILE.vtk|FILE.vtp [--vtk-every STEPS]] [--contacts FILE.vtp]
 // Prints wall_shear_stress, wall_normal_stress, stress_ratio, bed_height (each with _err),
 // profiles {y, nu, vx, order_parameter}, series {t, wall_shear_stress, wall_normal_stress} (block
 // means every DT from the start of the shear, warm-up included: Fig. 3.3), n_particles, steps,
@@ -9,6 +10,10 @@
 // --closed: the closed gap without gravity (thesis Fig. 4.1/B.1: z periodic, ν0 fixed; shear-rate
 // scaling, time in 1/G), a two-wall simulation type. --lammps-data writes the settled (or
 // compressed) configuration before the walls start, for scripts/lammps_couette.sh.
+// --vtk FILE writes the final configuration (legacy VTK, or VTK XML PolyData when FILE ends in
+// .vtp); --vtk-every STEPS (with --vtk FILE.vtp) also writes FILE_<shear step / STEPS>.vtp every
+// STEPS shear steps from the start of the shear, and FILE.pvd; --contacts FILE.vtp writes the final
+// particle–particle contact network. Files never change the run (docs/output.md).
 //
 // The run is split into a state object (everything a checkpoint must hold: the system, the
 // sampler, the step counters) and the loop that advances it, so that --checkpoint/--resume only
@@ -18,6 +23,7 @@
 #include <fstream>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -25,8 +31,11 @@
 #include "cli.hpp"
 #include "rheodem/core/parallel.hpp"
 #include "rheodem/io/checkpoint.hpp"
+#include "rheodem/io/contacts_vtp.hpp"
 #include "rheodem/io/json.hpp"
 #include "rheodem/io/lammps_data.hpp"
+#include "rheodem/io/vtk.hpp"
+#include "rheodem/io/vtp.hpp"
 #include "rheodem/scenes/couette_slice.hpp"
 
 namespace {
@@ -43,6 +52,30 @@ struct run_plan {
   double warmup = 10;        // the first part of it, not averaged [t0]
   int sample_every = 50;     // steps between samples
   double series_interval = 0.5;  // time per point of the stress-vs-time series [t0]
+};
+
+/// The particle and contact files of a run (none changes the trajectory).
+struct outputs {
+  std::string vtk_file;       // final configuration: .vtp (XML) or legacy VTK
+  std::uint64_t vtk_every = 0;  // > 0: FILE_<shear_step / N>.vtp every N shear steps, and FILE.pvd
+  std::string contacts_file;  // final contact network (.vtp)
+};
+
+/// --vtk-every: one .vtp every N shear steps and the .pvd, rewritten with every frame.
+struct vtp_frames {
+  std::string stem;
+  std::uint64_t every = 0;
+  double t_star = 0;
+  io::pvd_series pvd;
+  vtp_frames(const std::string& vtk_file, std::uint64_t n, double tstar)
+      : stem(vtk_file.substr(0, vtk_file.size() - 4)), every(n), t_star(tstar), pvd(stem + ".pvd") {}
+  template <class Sim>
+  void write(const Sim& s, std::uint64_t shear_step) {
+    const std::string file = io::numbered_file(stem, shear_step / every);
+    io::write_vtp(file, s, {t_star});
+    pvd.add(s.time, file);
+    pvd.write();
+  }
 };
 
 /// Everything that defines the run's progress (the future checkpoint's content).
@@ -159,8 +192,9 @@ void resume(const std::string& file, couette_state<System>& st, const scenes::co
 /// Advance to the end of the run; resumable from any shear_step.
 template <class System>
 void run_shear(couette_state<System>& st, const run_plan& plan, const scenes::couette_slice_params& p,
-               const std::string& checkpoint_file, std::uint64_t checkpoint_every) {
+               const std::string& checkpoint_file, std::uint64_t checkpoint_every, vtp_frames* frames = nullptr) {
   const std::uint64_t report_every = std::max<std::uint64_t>(1, st.shear_steps / 20);
+  if (frames && st.shear_step < st.shear_steps && st.shear_step % frames->every == 0) frames->write(st.sim, st.shear_step);
   while (st.shear_step < st.shear_steps) {
     st.sim.advance();
     ++st.shear_step;
@@ -175,8 +209,28 @@ void run_shear(couette_state<System>& st, const run_plan& plan, const scenes::co
                 << "  max overlap " << st.sim.max_overlap << '\n';
     if (checkpoint_every > 0 && !checkpoint_file.empty() && st.shear_step % checkpoint_every == 0)
       save(checkpoint_file, st, p);
+    if (frames && st.shear_step % frames->every == 0) frames->write(st.sim, st.shear_step);
   }
   if (!checkpoint_file.empty()) save(checkpoint_file, st, p);  // and always at the end
+}
+
+/// The final particle and contact files (after the report: the run is over).
+template <class System>
+void write_outputs(couette_state<System>& st, const outputs& out) {
+  const double t_star = st.sampler.t_star;
+  if (out.vtk_file.ends_with(".vtp")) {
+    io::write_vtp(out.vtk_file, st.sim, {t_star});
+  } else if (!out.vtk_file.empty()) {
+    std::vector<std::uint32_t> count;
+    std::vector<double> fraction;
+    io::particle_contact_counts(st.sim, t_star, count, fraction);
+    std::ofstream os(out.vtk_file);
+    if (!os) throw io_error("--vtk: cannot open '" + out.vtk_file + "' for writing");
+    io::write_vtk(os, st.sim.parts, st.sim.box, st.sim.step, st.sim.time, {{"enduring_fraction", fraction}});
+    os.close();
+    if (!os) throw io_error("--vtk: writing '" + out.vtk_file + "' failed");
+  }
+  if (!out.contacts_file.empty()) io::write_contacts_vtp(out.contacts_file, st.sim, {t_star, true});
 }
 
 void write_measured(io::json_writer& j, const char* key, const std::string& err_key, const measure::estimate& m) {
@@ -186,12 +240,15 @@ void write_measured(io::json_writer& j, const char* key, const std::string& err_
 /// One run of either system type (open-top slice or closed gap): build or resume, shear, report.
 template <class System>
 void run(const scenes::couette_slice_params& p, const run_plan& plan, const std::string& checkpoint_file,
-         std::uint64_t checkpoint_every, const std::string& resume_file, const std::string& lammps_data, bool json) {
+         std::uint64_t checkpoint_every, const std::string& resume_file, const std::string& lammps_data, bool json,
+         const outputs& out) {
   couette_state<System> st;
   if (resume_file.empty()) prepare(st, p, plan, lammps_data);
   else resume(resume_file, st, p, plan);
   const auto t0 = std::chrono::steady_clock::now();
-  run_shear(st, plan, p, checkpoint_file, checkpoint_every);
+  std::optional<vtp_frames> frames;
+  if (out.vtk_every > 0) frames.emplace(out.vtk_file, out.vtk_every, st.sampler.t_star);
+  run_shear(st, plan, p, checkpoint_file, checkpoint_every, frames ? &*frames : nullptr);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto r = st.sampler.results();
   const std::size_t n = st.sim.parts.size();
@@ -239,6 +296,8 @@ void run(const scenes::couette_slice_params& p, const run_plan& plan, const std:
     for (std::size_t b = 0; b < r.y.size(); ++b)
       std::cout << r.y[b] << ' ' << r.nu[b] << ' ' << r.vx[b] << ' ' << r.op[b] << '\n';
   }
+  std::cout.flush();
+  write_outputs(st, out);
 }
 
 }  // namespace
@@ -250,6 +309,7 @@ int main(int argc, char** argv) {
                    "         [--seed N] [--kn K > 0] [--kstar K > 0] [--dt-fraction N >= 2] [--threads N >= 1] [--json]\n"
                    "         [--closed] [--lammps-data FILE] [--series-interval DT > 0]\n"
                    "         [--checkpoint FILE [--checkpoint-every STEPS]] [--resume FILE]\n"
+                   "         [--vtk FILE.vtk|FILE.vtp [--vtk-every STEPS >= 1]] [--contacts FILE.vtp]\n"
                    "Walled Couette slice under gravity (thesis section 3.2, Fig. 3.2), gravity scaling d = m = g = 1.\n"
                    "  --nu0        initial solid fraction of the L x L x L fill (default 0.64)\n"
                    "  --mu         particle friction (0.19)     --mu-wall  wall and floor friction (1.0)\n"
@@ -259,6 +319,9 @@ int main(int argc, char** argv) {
                    "  --closed     closed gap without gravity (thesis Fig. 4.1): z periodic (L_z = L), nu0 fixed,\n"
                    "               compressed frictionless to nu0 before the shear; time in units of 1/G if G = 1\n"
                    "  --lammps-data FILE  write the settled configuration (LAMMPS data file) before the walls start\n"
+                   "  --vtk FILE   the final configuration for ParaView: legacy VTK, or VTK XML if FILE ends in .vtp\n"
+                   "  --vtk-every STEPS  with --vtk FILE.vtp: also FILE_000000.vtp, ... every STEPS shear steps, and FILE.pvd\n"
+                   "  --contacts FILE.vtp  the final contact network (one line per contact; docs/output.md)\n"
                    "  --shear-rate nominal G; the y = 0 wall moves at v_x = G L (0.14, Fig. 3.6c)\n"
                    "  --vz         z-speed of both y-walls; 0 = batch mode (0; the thesis' 0.1 mm/s is 0.0032)\n"
                    "  --box        L_x = gap L = fill height H0, in d (default 8; the thesis uses 14: 3348 particles)\n"
@@ -274,7 +337,8 @@ int main(int argc, char** argv) {
   args.flag("--nu0").flag("--mu").flag("--mu-wall").flag("--e").flag("--shear-rate").flag("--vz").flag("--box")
       .flag("--time").flag("--warmup").flag("--seed").flag("--kn").flag("--dt-fraction").flag("--threads")
       .flag("--checkpoint").flag("--checkpoint-every").flag("--resume").flag("--kstar")
-      .flag("--lammps-data").flag("--series-interval").option("--json").option("--closed");
+      .flag("--lammps-data").flag("--series-interval").flag("--vtk").flag("--vtk-every").flag("--contacts")
+      .option("--json").option("--closed");
   args.parse();
   scenes::couette_slice_params p;
   p.nu0 = args.get_double("--nu0", 0.64, 0.0, 0.66, true, true);
@@ -307,10 +371,19 @@ int main(int argc, char** argv) {
   const std::string lammps_data = args.get_string("--lammps-data", "");
   if (!lammps_data.empty() && !resume_file.empty()) args.fail("--lammps-data writes the settled bed: not with --resume");
   if (checkpoint_every > 0 && checkpoint_file.empty()) args.fail("--checkpoint-every needs --checkpoint FILE");
+  outputs out;
+  out.vtk_file = args.get_string("--vtk", "");
+  if (args.has("--vtk") && (out.vtk_file.empty() || out.vtk_file == ".vtp"))
+    args.fail("--vtk = '" + out.vtk_file + "': needs a file name");
+  out.vtk_every = static_cast<std::uint64_t>(args.get_int("--vtk-every", 0, 1, 1LL << 40));
+  if (out.vtk_every > 0 && !out.vtk_file.ends_with(".vtp")) args.fail("--vtk-every needs --vtk FILE.vtp");
+  out.contacts_file = args.get_string("--contacts", "");
+  if (args.has("--contacts") && (out.contacts_file.size() <= 4 || !out.contacts_file.ends_with(".vtp")))
+    args.fail("--contacts = '" + out.contacts_file + "': must be a FILE.vtp");
 
   try {
-    if (p.closed) run<closed_system_t>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, args.has("--json"));
-    else run<system_t>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, args.has("--json"));
+    if (p.closed) run<closed_system_t>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, args.has("--json"), out);
+    else run<system_t>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, args.has("--json"), out);
   } catch (const rheodem::error& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;

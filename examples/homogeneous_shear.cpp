@@ -4,6 +4,7 @@
 //   homogeneous_shear --nu NU --mu MU --e E --kstar K --box L --strain S --warmup W --seed N
 //       [--contact linear|hertz] [--integrator NAME] [--threads N] [--dt-fraction N]
 //       [--sample-every N] [--slabs N] [--profile FILE] [--series FILE] [--vtk FILE] [--dump FILE] [--json]
+//       [--vtk-every STEPS] [--contacts FILE.vtp]
 //       [--checkpoint FILE --checkpoint-every STEPS] [--resume FILE]
 //       [--pressure P [--pressure-relaxation T]] [--oscillate AMPLITUDE:FREQUENCY]
 //
@@ -20,6 +21,12 @@
 // the other flags from a checkpoint's step. A run to strain S resumed from the final checkpoint of
 // the same run to S/2 prints the same JSON as one uninterrupted run to S (wall-clock keys aside).
 //
+// --vtk FILE writes the final configuration: legacy VTK, or VTK XML PolyData when FILE ends in
+// .vtp; --vtk-every STEPS (with --vtk FILE.vtp) also writes FILE_000000.vtp, FILE_000001.vtp, …
+// (the number is step / STEPS) every STEPS steps from the start, and the collection FILE.pvd;
+// --contacts FILE.vtp writes the final contact network. Writing files never changes the run
+// (the JSON is the same with and without them, wall-clock keys aside). docs/output.md.
+//
 // W strain units are run first (not averaged), then S strain units with a sample every N steps.
 // Progress (strain, ETA) goes to stderr at most every 2 s; results to stdout.
 //
@@ -31,17 +38,20 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "cli.hpp"
 #include "integrator_dispatch.hpp"
 #include "rheodem/core/parallel.hpp"
 #include "rheodem/io/checkpoint.hpp"
+#include "rheodem/io/contacts_vtp.hpp"
 #include "rheodem/io/csv.hpp"
 #include "rheodem/io/json.hpp"
 #include "rheodem/io/lammps_dump.hpp"
 #include "rheodem/io/measure_json.hpp"
 #include "rheodem/io/vtk.hpp"
+#include "rheodem/io/vtp.hpp"
 #include "rheodem/measure/oscillation.hpp"
 #include "rheodem/measure/sampler.hpp"
 #include "rheodem/measure/time_average.hpp"
@@ -59,7 +69,8 @@ struct options {
   std::uint64_t sample_every = 10;
   std::size_t slabs = 1;
   std::string contact = "linear", integrator = "velocity_verlet";
-  std::string profile_file, series_file, vtk_file, dump_file;
+  std::string profile_file, series_file, vtk_file, dump_file, contacts_file;
+  std::uint64_t vtk_every = 0;  // > 0: a .vtp series every that many steps (with --vtk FILE.vtp)
   std::string checkpoint_file, resume_file;
   std::uint64_t checkpoint_every = 0;
   bool json = false;
@@ -70,6 +81,24 @@ struct options {
 /// The protocol of a run, saved with its checkpoints (a resumed run must use the same one).
 struct protocol {
   double pressure = 0, pressure_relaxation = 1, amplitude = 0, omega = 0;
+};
+
+/// --vtk-every: one .vtp per STEPS steps (FILE_<step/STEPS>.vtp) and the .pvd collection,
+/// rewritten with every frame (a run stopped early leaves a valid series).
+struct vtp_frames {
+  std::string stem;  // FILE without ".vtp"
+  std::uint64_t every = 0;
+  double t_star = 0;
+  io::pvd_series pvd;
+  vtp_frames(const std::string& vtk_file, std::uint64_t n, double tstar)
+      : stem(vtk_file.substr(0, vtk_file.size() - 4)), every(n), t_star(tstar), pvd(stem + ".pvd") {}
+  template <class Sim>
+  void operator()(const Sim& s) {
+    const std::string file = io::numbered_file(stem, s.step / every);
+    io::write_vtp(file, s, {t_star});
+    pvd.add(s.time, file);
+    pvd.write();
+  }
 };
 
 template <class Law, class Integrator>
@@ -153,7 +182,8 @@ struct shear_run {
   }
 
   /// Run whatever is left of both phases (a resumed run continues from sim.step).
-  void advance(std::uint64_t sample_every, const std::string& checkpoint_file = {}, std::uint64_t checkpoint_every = 0) {
+  void advance(std::uint64_t sample_every, const std::string& checkpoint_file = {}, std::uint64_t checkpoint_every = 0,
+               vtp_frames* frames = nullptr) {
     const auto start = std::chrono::steady_clock::now();
     const std::uint64_t first = sim.step;
     auto progress = every_seconds(2.0, [&](const sim_t& s) {
@@ -165,18 +195,21 @@ struct shear_run {
     });
     // periodic checkpoints (observers run after the step's samples have been taken)
     auto checkpoint = every(checkpoint_file.empty() ? 0 : checkpoint_every, [&](const sim_t&) { save(checkpoint_file); });
+    // the .vtp series: state only (no samples), so the trajectory is the one without it
+    auto snapshots = every(frames ? frames->every : 0, [frames](const sim_t& s) { (*frames)(s); });
+    if (frames && sim.step < total_steps() && sim.step % frames->every == 0) (*frames)(sim);  // the first frame
     if (sim.step < warmup_steps) {
       if (pressure_controlled()) {  // the height already follows the target during the warm-up
         auto steer = rheodem::sample_every(sample_every, [&](const sim_t& s) { control(sampler(s), sample_every); });
-        stepping_seconds += run(sim, warmup_steps - sim.step, steer, progress, checkpoint).wall_seconds;
+        stepping_seconds += run(sim, warmup_steps - sim.step, steer, progress, checkpoint, snapshots).wall_seconds;
       } else {
-        stepping_seconds += run(sim, warmup_steps - sim.step, progress, checkpoint).wall_seconds;
+        stepping_seconds += run(sim, warmup_steps - sim.step, progress, checkpoint, snapshots).wall_seconds;
       }
     }
     if (sim.step == warmup_steps) step0 = sim.step;
     if (sim.step < total_steps()) {
       auto sample = sample_every_steps(sample_every);
-      stepping_seconds += run(sim, total_steps() - sim.step, sample, progress, checkpoint).wall_seconds;
+      stepping_seconds += run(sim, total_steps() - sim.step, sample, progress, checkpoint, snapshots).wall_seconds;
     }
     if (!checkpoint_file.empty()) save(checkpoint_file);  // and always at the end
   }
@@ -265,11 +298,14 @@ void write_files(Run& r, const options& o) {
     auto f = open(o.series_file);
     io::write_time_series_csv(f, r.averages);
   }
-  if (!o.vtk_file.empty() || !o.dump_file.empty()) {
+  if (o.vtk_file.ends_with(".vtp")) io::write_vtp(o.vtk_file, r.sim, {r.sampler.t_star()});  // XML PolyData
+  if (!o.contacts_file.empty()) io::write_contacts_vtp(o.contacts_file, r.sim, {r.sampler.t_star(), true});
+  const bool legacy_vtk = !o.vtk_file.empty() && !o.vtk_file.ends_with(".vtp");
+  if (legacy_vtk || !o.dump_file.empty()) {
     r.sim.refresh_samples();  // current samples for the enduring fractions (the state is untouched)
     r.sampler(r.sim);
     const auto& fr = r.sampler.enduring_fraction();
-    if (!o.vtk_file.empty()) {
+    if (legacy_vtk) {
       auto f = open(o.vtk_file);
       io::write_vtk(f, r.sim.parts, r.sim.box, r.sim.step, r.sim.time, {{"enduring_fraction", fr}});
     }
@@ -289,14 +325,17 @@ int main(int argc, char** argv) {
                    "[--kstar K > 0, 1e5] [--box L >= 2.6, 14] [--strain S > 0, 5] [--warmup W >= 0, 2] [--seed N, 1] "
                    "[--contact linear|hertz] [--integrator velocity_verlet|leapfrog|gear|symplectic_euler] "
                    "[--threads N, 1] [--dt-fraction N in [2,1e7], 50] [--sample-every N >= 1, 10] [--slabs N, 1] "
-                   "[--profile FILE.csv] [--series FILE.csv] [--vtk FILE.vtk] [--dump FILE.dump] [--json] "
+                   "[--profile FILE.csv] [--series FILE.csv] [--vtk FILE.vtk|FILE.vtp [--vtk-every STEPS >= 1]] "
+                   "[--contacts FILE.vtp] [--dump FILE.dump] [--json] "
                    "[--checkpoint FILE --checkpoint-every STEPS] [--resume FILE] "
                    "[--pressure P > 0 [--pressure-relaxation T > 0, 1]] [--oscillate AMPLITUDE:FREQUENCY]\n"
                    "Lees-Edwards homogeneous shear at shear rate 1 (stresses in m gdot^2/d). Runs W strain units\n"
                    "of warm-up, then averages over S strain units, sampling every N steps. The defaults (the\n"
                    "thesis scene: 3100 particles, k* = 1e5, dt = t_c/50, at nu = 0.6, 7 strain units) take\n"
                    "about a minute on one core. --profile writes slab profiles along y, --series the sampled\n"
-                   "time series, --vtk / --dump the final configuration (ParaView / LAMMPS). --checkpoint\n"
+                   "time series, --vtk / --dump the final configuration (ParaView / LAMMPS; --vtk FILE.vtp: VTK XML,\n"
+                   "with --vtk-every STEPS also FILE_000000.vtp, ... every STEPS steps and FILE.pvd), --contacts\n"
+                   "the final contact network (.vtp). Files never change the run (docs/output.md). --checkpoint\n"
                    "saves the whole run every STEPS steps and at the end; --resume FILE continues the run given\n"
                    "by the other flags from that checkpoint (resuming a run to S/2 with --strain S gives the\n"
                    "JSON of an uninterrupted run to S). --pressure P: the box height follows the target normal\n"
@@ -306,6 +345,7 @@ int main(int argc, char** argv) {
   args.flag("--nu").flag("--mu").flag("--e").flag("--kstar").flag("--box").flag("--strain").flag("--warmup")
       .flag("--seed").flag("--contact").flag("--integrator").flag("--threads").flag("--dt-fraction")
       .flag("--sample-every").flag("--slabs").flag("--profile").flag("--series").flag("--vtk").flag("--dump")
+      .flag("--vtk-every").flag("--contacts")
       .flag("--checkpoint").flag("--checkpoint-every").flag("--resume").flag("--pressure").flag("--pressure-relaxation")
       .flag("--oscillate").option("--json");
   args.parse();
@@ -327,6 +367,13 @@ int main(int argc, char** argv) {
   o.series_file = args.get_string("--series", "");
   o.vtk_file = args.get_string("--vtk", "");
   o.dump_file = args.get_string("--dump", "");
+  o.vtk_every = static_cast<std::uint64_t>(args.get_int("--vtk-every", 0, 1, 1ll << 40));
+  if (o.vtk_every > 0 && !o.vtk_file.ends_with(".vtp")) args.fail("--vtk-every needs --vtk FILE.vtp");
+  o.contacts_file = args.get_string("--contacts", "");
+  if (args.has("--contacts") && (o.contacts_file.size() <= 4 || !o.contacts_file.ends_with(".vtp")))
+    args.fail("--contacts = '" + o.contacts_file + "': must be a FILE.vtp");
+  if (args.has("--vtk") && o.vtk_file.size() <= 4 && o.vtk_file.ends_with(".vtp"))
+    args.fail("--vtk = '" + o.vtk_file + "': needs a file name before .vtp");
   o.json = args.has("--json");
   o.checkpoint_file = args.get_string("--checkpoint", "");
   o.checkpoint_every = static_cast<std::uint64_t>(args.get_int("--checkpoint-every", 0, 0, 1ll << 40));
@@ -354,7 +401,9 @@ int main(int argc, char** argv) {
   try {
     cli::dispatch(o.contact, o.integrator, [&]<class Law, class Integrator>() {
       shear_run<Law, Integrator> r(o);
-      r.advance(o.sample_every, o.checkpoint_file, o.checkpoint_every);
+      std::optional<vtp_frames> frames;
+      if (o.vtk_every > 0) frames.emplace(o.vtk_file, o.vtk_every, r.sampler.t_star());
+      r.advance(o.sample_every, o.checkpoint_file, o.checkpoint_every, frames ? &*frames : nullptr);
       report(r, o);
       write_files(r, o);
     });

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # The test command of the README: install what is missing, configure, build, run every test,
 # then build a tiny consumer project against the *installed* package (find_package(rheodem)).
+# Every test includes the Python module's (ctest -R python) and the VTK reader's (io_vtk_reader).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/deps.sh
+# the Python module and its tests (pybind11, pytest, numpy) and the VTK reader test (python3-vtk9)
+bash scripts/deps.sh python3 python3-dev pybind11-dev python3-pybind11 python3-pytest python3-numpy python3-vtk9
 build=${BUILD_DIR:-build}
 jobs=${JOBS:-$(nproc)}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRHEODEM_BUILD_TESTS=ON -DRHEODEM_BUILD_EXAMPLES=ON \
-      -DRHEODEM_BUILD_BENCH=OFF ${CMAKE_ARGS:-}
+      -DRHEODEM_BUILD_BENCH=OFF -DRHEODEM_BUILD_PYTHON=ON -DPython_EXECUTABLE=/usr/bin/python3 ${CMAKE_ARGS:-}
 cmake --build "$build" -j "$jobs"
 (cd "$build" && ctest --output-on-failure -j "$jobs")
 

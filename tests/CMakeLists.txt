@@ -55,3 +55,20 @@ if(RHEODEM_BUILD_EXAMPLES AND Python3_Interpreter_FOUND)
                    --jobs 2 --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/validation-quick)
   set_tests_properties(reproduce_quick PROPERTIES TIMEOUT 1800 ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
+
+# The .vtp/.pvd files read by VTK itself (issue 19): test_io's case "vtp: files for the VTK reader
+# test" writes them into io_vtk_reader/ (with the values to expect), then tests/io/read_vtp.py reads
+# them with VTK's XML readers under the system Python (Debian: python3-vtk9, python3-numpy). A
+# missing VTK fails the test with a message; it never skips.
+if(TARGET test_io)
+  set(RHEODEM_VTK_READER_DIR ${CMAKE_CURRENT_BINARY_DIR}/io_vtk_reader)
+  set(RHEODEM_VTK_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with VTK's bindings (python3-vtk9) for io_vtk_reader")
+  target_compile_definitions(test_io PRIVATE RHEODEM_VTK_READER_DIR="${RHEODEM_VTK_READER_DIR}")
+  add_test(NAME io_vtk_reader_files COMMAND test_io "--test-case=vtp: files for the VTK reader test")
+  set_tests_properties(io_vtk_reader_files PROPERTIES FIXTURES_SETUP vtk_reader_files ENVIRONMENT "OMP_NUM_THREADS=1")
+  add_test(NAME io_vtk_reader COMMAND ${RHEODEM_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/io/read_vtp.py
+                                      ${RHEODEM_VTK_READER_DIR}/expected.json)
+  set_tests_properties(io_vtk_reader PROPERTIES FIXTURES_REQUIRED vtk_reader_files TIMEOUT 60)
+  # test io runs the writing case too (into the same folder): never beside the reader
+  set_tests_properties(io io_vtk_reader_files io_vtk_reader PROPERTIES RESOURCE_LOCK rheodem_vtk_reader_dir)
+endif()

@@ -9,9 +9,11 @@
 #include "rheodem/closure/closure.hpp"
 #include "rheodem/core/eigen_interop.hpp"
 
+#include "rheodem/io/contacts_vtp.hpp"
 #include "rheodem/io/csv.hpp"
 #include "rheodem/io/json.hpp"
 #include "rheodem/io/lammps_data.hpp"
 #include "rheodem/io/lammps_dump.hpp"
 #include "rheodem/io/measure_json.hpp"
 #include "rheodem/io/vtk.hpp"
+#include "rheodem/io/vtp.hpp"

@@ -129,4 +129,9 @@ TEST_CASE("binary_collision: every --contact and --integrator gives the analytic
       CHECK(e == doctest::Approx(e0).epsilon(0.01));
       CHECK(json_number(json, "contact_time") == doctest::Approx(json_number(json, "contact_time_analytic")).epsilon(0.02));
     }
+  // --contact rolling --spin: the rolling flags act (tests/contact/new_laws_test.cpp derives the
+  // value: 1 − R* μ_r J_n/(I ω0) for an elastic head-on impact at the rolling cap)
+  const auto [status, json] = run(exe + " --contact rolling --e 1 --spin 3 --k-roll 2e4 --gamma-roll 0 --mu-roll 0.05 --json");
+  REQUIRE(status == 0);
+  CHECK(json_number(json, "spin_restitution") == doctest::Approx(1 - 0.25 * 0.05 * 1.0 / (0.1 * 3)).epsilon(1e-6));
 }

@@ -215,6 +215,31 @@ TEST_CASE("rolling resistance: a sphere rolling on a floor decelerates at (5/7) 
   CHECK(std::abs(s.parts.velocity[0].x - a * s.parts.omega[0].y) < 1e-3 * v0);
 }
 
+TEST_CASE("rolling resistance: spheres rolling on each other lose spin by the rolling friction's impulse") {
+  // Two spheres meet head-on spinning at ±ω0 about z: they roll on each other without sliding
+  // (the contact points move together), so only the rolling resistance acts. With the rolling
+  // spring at its cap from the first step (k_r R* 2ω0 > μ_r k_n v_n: 0.1 k_n · 1.5 > 0.05 k_n),
+  // the torque is μ_r |F_n| R* throughout, and the relative spin changes by
+  // 2 R* μ_r J_n / I with J_n = (1 + e) m* v_n (elastic: F_n ≥ 0 at every step, so ∫|F_n| = J_n):
+  // spin_restitution = 1 − R* μ_r J_n / (I ω0). Velocity Verlet at t_c/50: 2e-7 (measured;
+  // 5e-7, 2e-7, 2e-8, 3e-9 at t_c/25 … t_c/200).
+  using law = contact::with_rolling<contact::linear_spring_dashpot>;
+  scenes::binary_collision_params in;
+  in.e = 1.0;
+  in.spin = 3.0;
+  law::params c = law::from_stiffness(in.kn, in.e, in.mu, 0.5 * in.m, in.d, in.vn);
+  c.k_roll = 0.1 * in.kn;
+  c.gamma_roll = 0;
+  c.mu_roll = 0.05;
+  const auto r = scenes::binary_collision<law, integrate::velocity_verlet>(in, c);
+  const double R = 0.25, I = 0.1 * in.m * in.d * in.d, J = 2 * 0.5 * in.m * in.vn;
+  CHECK(r.spin_restitution == doctest::Approx(1 - R * c.mu_roll * J / (I * in.spin)).epsilon(1e-6));
+  CHECK(r.restitution == doctest::Approx(1.0).epsilon(1e-4));  // a pure torque pair: no normal work
+  // without rolling resistance nothing changes the spins
+  c.mu_roll = 0;
+  CHECK(scenes::binary_collision<law, integrate::velocity_verlet>(in, c).spin_restitution == 1.0);
+}
+
 TEST_CASE("rolling resistance: a pure torque pair, and zero without relative rolling") {
   using law = contact::with_rolling<contact::linear_frictionless>;
   law::params p;

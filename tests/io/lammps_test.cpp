@@ -15,8 +15,13 @@ TEST_CASE("LAMMPS dump round trip of a sheared (triclinic) box") {
   std::vector<double> tag(s.parts.size());
   for (std::size_t i = 0; i < tag.size(); ++i) tag[i] = 0.25 * i;
   std::stringstream ss;
-  io::write_lammps_dump(ss, s.parts, s.box, s.step, s.time, {{"c_tag", tag}});
-  io::write_lammps_dump(ss, s.parts, s.box, s.step + 1, s.time + s.dt);  // a second frame
+  // with the optional ITEM: TIME section (our reader takes it; Debian 12's LAMMPS read_dump
+  // refuses it, so the default leaves it out: scripts/lammps_roundtrip.sh)
+  io::write_lammps_dump(ss, s.parts, s.box, s.step, s.time, {{"c_tag", tag}}, /*with_time=*/true);
+  io::write_lammps_dump(ss, s.parts, s.box, s.step + 1, s.time + s.dt);  // a second frame, default
+  const std::string text = ss.str();
+  CHECK(text.find("ITEM: TIME\n") != std::string::npos);
+  CHECK(text.find("ITEM: TIME\n") == text.rfind("ITEM: TIME\n"));  // only in the first frame
   io::lammps_frame f;
   REQUIRE(io::read_lammps_dump(ss, f));
   CHECK(f.timestep == s.step);

@@ -3,11 +3,16 @@
 // rheodem measures.
 //
 //   ITEM: TIMESTEP / <step>
-//   ITEM: TIME / <t>                                   (optional, as with dump_modify time yes)
+//   ITEM: TIME / <t>                                   (only with with_time = true)
 //   ITEM: NUMBER OF ATOMS / <N>
 //   ITEM: BOX BOUNDS pp pp pp            | ITEM: BOX BOUNDS xy xz yz pp pp pp
 //   xlo xhi / ylo yhi / zlo zhi          | xlo_bound xhi_bound xy / ylo_bound yhi_bound xz / zlo_bound zhi_bound yz
 //   ITEM: ATOMS id type radius mass x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz [extra...]
+//
+// The writer leaves ITEM: TIME out by default: LAMMPS' read_dump (rerun) does not accept it
+// (29 Sep 2021: "Dump file is incorrectly formatted"), while a dump without it is read by LAMMPS,
+// OVITO and this reader alike; with_time = true writes it (as dump_modify time yes does), for
+// readers that want it (OVITO, this one). The reader accepts dumps with and without it.
 //
 // LAMMPS atom ids start at 1: id_LAMMPS = rheodem id + 1. Velocities follow the LAMMPS frame (see
 // io/lammps_box.hpp). The reader accepts any column order and subset that contains id and x y z
@@ -61,9 +66,10 @@ inline const char* boundary_letters(bool periodic) { return periodic ? "pp" : "f
 }  // namespace detail
 
 /// Write one frame. Extra per-particle columns (e.g. the enduring fraction) are appended.
+/// `time` is written (ITEM: TIME) only with with_time = true: LAMMPS' read_dump refuses it.
 template <class Boundary>
 void write_lammps_dump(std::ostream& os, const particles& p, const Boundary& box, std::uint64_t step,
-                       double time, const std::vector<lammps_column>& extra = {}) {
+                       double time, const std::vector<lammps_column>& extra = {}, bool with_time = false) {
   const std::size_t n = p.size();
   for (const auto& e : extra) {
     if (e.values.size() != n)
@@ -72,9 +78,13 @@ void write_lammps_dump(std::ostream& os, const particles& p, const Boundary& box
       throw io_error("write_lammps_dump: column name '" + e.name + "' must be one non-empty word");
   }
   const lammps_box b = to_lammps_box(box);
-  os << "ITEM: TIMESTEP\n" << step << "\nITEM: TIME\n";
-  detail::dump_number(os, time);
-  os << "\nITEM: NUMBER OF ATOMS\n" << n << "\nITEM: BOX BOUNDS ";
+  os << "ITEM: TIMESTEP\n" << step << '\n';
+  if (with_time) {
+    os << "ITEM: TIME\n";
+    detail::dump_number(os, time);
+    os << '\n';
+  }
+  os << "ITEM: NUMBER OF ATOMS\n" << n << "\nITEM: BOX BOUNDS ";
   if (b.triclinic) os << "xy xz yz ";
   os << detail::boundary_letters(b.periodic[0]) << ' ' << detail::boundary_letters(b.periodic[1]) << ' '
      << detail::boundary_letters(b.periodic[2]) << '\n';

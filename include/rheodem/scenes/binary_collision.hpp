@@ -46,6 +46,9 @@ struct binary_collision_params {
   double vt = 0;           // relative tangential speed of the contact points at first touch
   double mu = 0.5;         // friction coefficient (frictional laws)
   double d = 1, m = 1;     // diameter and mass of each sphere
+  double spin = 0;         // initial spins +spin ẑ (sphere 0), −spin ẑ (sphere 1): a relative
+                           // rolling 2·spin about z with no sliding (their contact points move
+                           // together), which only a rolling resistance acts on
 };
 
 struct binary_collision_result {
@@ -57,6 +60,9 @@ struct binary_collision_result {
   // adhesive laws: the largest tensile normal force during the contact, and (3/2) π w R*
   double pull_off_force = 0;
   double pull_off_force_analytic = std::numeric_limits<double>::quiet_NaN();
+  // with spin ≠ 0: (ω_0 − ω_1)_z after the collision over its value before (1: no rolling
+  // resistance; a rolling spring alone, stuck: cos(ω_r t_c), ω_r² = 2 R*² k_r / I)
+  double spin_restitution = std::numeric_limits<double>::quiet_NaN();
   double gamma_n = 0, dt = 0;
   std::uint64_t steps = 0;
 };
@@ -86,6 +92,7 @@ binary_collision_result binary_collision(const binary_collision_params& in, cons
   rheodem::detail::require_closed("dt_fraction", in.dt_fraction, 2.0, 1e7);
   rheodem::detail::require_positive("d", in.d);
   rheodem::detail::require_positive("m", in.m);
+  rheodem::detail::require_finite("spin", in.spin);
   const double meff = 0.5 * in.m, a = 0.5 * in.d;
   binary_collision_result out;
   out.contact_time_analytic = Law::collision_time(contact, meff, in.d);
@@ -104,8 +111,8 @@ binary_collision_result binary_collision(const binary_collision_params& in, cons
   const double gap0 = 0.25 * in.d + 0.37 * out.dt * in.vn;
   const double t_touch = gap0 / in.vn;
   const double x0 = 0.5 * (in.d + gap0), y0 = 0.5 * in.vt * t_touch;
-  s.parts.add({-x0, -y0, 0}, a, in.m, {+0.5 * in.vn, +0.5 * in.vt, 0});
-  s.parts.add({+x0, +y0, 0}, a, in.m, {-0.5 * in.vn, -0.5 * in.vt, 0});
+  s.parts.add({-x0, -y0, 0}, a, in.m, {+0.5 * in.vn, +0.5 * in.vt, 0}, {0, 0, +in.spin});
+  s.parts.add({+x0, +y0, 0}, a, in.m, {-0.5 * in.vn, -0.5 * in.vt, 0}, {0, 0, -in.spin});
   s.initialize();
   const double reach = in.d + s.law_reach();  // the interaction ends beyond this distance
   // r = x_0 − x_1 (along the normal of sphere 0), v = v_0 − v_1
@@ -144,6 +151,10 @@ binary_collision_result binary_collision(const binary_collision_params& in, cons
         vec3 t = vec3{0, 1, 0} - n.y * n;
         t *= 1.0 / norm(t);
         out.tangential_restitution = -dot(vt_after, t) / in.vt;
+      }
+      if (in.spin != 0) {
+        const std::size_t i = s.parts.id[0] == 0 ? 0 : 1;
+        out.spin_restitution = (s.parts.omega[i].z - s.parts.omega[1 - i].z) / (2 * in.spin);
       }
       out.pull_off_force = tensile;
       out.steps = s.step;
