@@ -127,6 +127,20 @@ TEST_CASE("corrupted, truncated and foreign checkpoints give io_error") {
     testing::sheared_sim<integrate::gear> other;
     CHECK_THROWS_WITH_AS(io::decode_checkpoint(image, other), doctest::Contains("does not match"), io_error);
   }
+  SUBCASE("a box of another periodicity is another configuration (every orthogonal_box has one name)") {
+    using slab = boundary::orthogonal_box<true, true, false>;
+    simulation<contact::linear_spring_dashpot, boundary::periodic_box, integrate::velocity_verlet> full;
+    full.box = boundary::periodic_box({0, 0, 0}, {4, 4, 4});
+    full.contact.kn = 1e5;
+    full.parts.add({2, 2, 2}, 0.5, 1.0);
+    full.dt = 1e-4;
+    full.initialize();
+    const auto img = io::encode_checkpoint(full);
+    simulation<contact::linear_spring_dashpot, slab, integrate::velocity_verlet> open;
+    CHECK_THROWS_WITH_AS(io::decode_checkpoint(img, open), doctest::Contains("does not match"), io_error);
+    simulation<contact::linear_spring_dashpot, boundary::periodic_box, integrate::velocity_verlet> same;
+    CHECK_NOTHROW(io::decode_checkpoint(img, same));
+  }
   SUBCASE("missing file names the path") {
     CHECK_THROWS_WITH_AS(io::load_checkpoint("/nonexistent/dir/x.ckpt", target),
                          doctest::Contains("/nonexistent/dir/x.ckpt"), io_error);

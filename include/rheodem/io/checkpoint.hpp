@@ -232,7 +232,11 @@ std::string layout_signature() {
   using L = typename Sim::law_type;
   using F = typename Sim::features_type;
   rheodem::detail::message_builder os;
-  os << contact::law_name<L>() << "/" << Sim::boundary_type::name << "/" << Sim::integrator_type::name << "/walls=" << F::walls
+  // the periodic axes too: every orthogonal_box<PX, PY, PZ> has one name, and a state of one
+  // periodicity must not load into another
+  constexpr auto per = Sim::boundary_type::periodic;
+  os << contact::law_name<L>() << "/" << Sim::boundary_type::name << "/periodic=" << (per[0] ? "x" : "")
+     << (per[1] ? "y" : "") << (per[2] ? "z" : "") << "/" << Sim::integrator_type::name << "/walls=" << F::walls
      << "/gravity=" << F::gravity << "/damping=" << F::external_damping << "/age=" << F::track_age;
   return os.str();
 }
