@@ -34,8 +34,11 @@ OMP_NUM_THREADS=$threads "$bench" --box "$box" --tile "$tile" --steps "$steps" -
   --stress-out "$work/rheodem_stress.txt" > "$work/rheodem.json"
 
 # 2. LAMMPS input with the same parameters (read back from rheodem's JSON).
+# NEWTON=on (default: LAMMPS at its fastest in serial, each pair across a periodic boundary once)
+# or off (the granular default, which computes those pairs twice: +11 % listed pairs at 14³).
+newton=${NEWTON:-on}
 python3 scripts/lammps_shear_input.py "$work/rheodem.json" "$work/shear.data" "$work/in.shear" \
-  --steps "$steps" --thermo "$every"
+  --steps "$steps" --thermo "$every" --newton "$newton"
 # Several threads: LAMMPS' OPENMP package where built in, else MPI ranks (the Debian package has
 # no OPENMP package), one per thread.
 launch=(); lmpflags=()
@@ -71,6 +74,17 @@ lps = natoms * nsteps / loop
 mc = re.search(r"([0-9.]+)% CPU use", log)
 lcpu = loop * float(mc.group(1)) / 100 if mc else float("nan")
 print(f"scene: N = {natoms}, steps = {nsteps}, threads = {threads}, dt = {r['dt']:.6g}")
+mb = re.search(r"Neighbor list builds = (\d+)", log)
+mn = re.search(r"Total # of neighbors = (\d+)", log)
+newton = re.search(r"^newton (\w+)", open(f"{work}/in.shear").read(), re.M).group(1)
+print(f"neighbour-list rebuilds: rheodem {r.get('rebuilds', 'n/a')}, LAMMPS {mb.group(1) if mb else 'n/a'}; "
+      f"listed pairs: rheodem {r.get('contacts_listed', 'n/a')}, LAMMPS {mn.group(1) if mn else 'n/a'} "
+      f"(LAMMPS newton {newton})")
+# LAMMPS' own breakdown of its loop (Pair, Neigh, Comm, Modify, Output, Other)
+for line in log.splitlines():
+    f = [x.strip() for x in line.split("|")]
+    if len(f) == 6 and f[0] in ("Pair", "Neigh", "Comm", "Modify", "Output", "Other"):
+        print(f"  LAMMPS {f[0]:<6} {float(f[5]):5.1f} % of its loop")
 print(f"rheodem : {r['particle_steps_per_s']:.4g} particle-steps/s  (loop {r['wall_s']:.3f} s)")
 print(f"LAMMPS  : {lps:.4g} particle-steps/s  (loop {loop:.3f} s)")
 print(f"ratio rheodem/LAMMPS = {r['particle_steps_per_s'] / lps:.3f}   (wall clock)")
@@ -85,5 +99,7 @@ for k, col in (("xx", 1), ("yy", 2), ("zz", 3), ("xy", 4)):
     print(f"stress {k}: rheodem {mo:.6g} ± {so:.2g}   LAMMPS {mu:.6g} ± {se:.2g}   "
           f"rel. diff {(mo - mu) / abs(mu):+.4f} ± {math.hypot(so, se) / abs(mu):.4f}")
 print(json.dumps({"n": natoms, "steps": nsteps, "threads": threads, "rheodem_ps": r["particle_steps_per_s"],
-                  "lammps_ps": lps, "ratio": r["particle_steps_per_s"] / lps, "cpu_ratio": lcpu / r["cpu_s"]}))
+                  "lammps_ps": lps, "ratio": r["particle_steps_per_s"] / lps, "cpu_ratio": lcpu / r["cpu_s"],
+                  "lammps_newton": newton, "rheodem_rebuilds": r.get("rebuilds"),
+                  "lammps_rebuilds": int(mb.group(1)) if mb else None}))
 EOF

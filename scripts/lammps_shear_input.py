@@ -19,6 +19,9 @@ ap.add_argument("out")
 ap.add_argument("--steps", type=int, required=True)
 ap.add_argument("--thermo", type=int, default=100)
 ap.add_argument("--temperature", action="store_true", help="add the temp/deform temperature column")
+ap.add_argument("--newton", choices=("on", "off"), default="off",
+                help="LAMMPS' newton setting for pairs (granular default off: in serial every pair across a "
+                     "periodic boundary is then computed twice, once per ghost; on: once)")
 a = ap.parse_args()
 r = json.load(open(a.rheodem_json))
 temperature = "c_tdef " if a.temperature else ""
@@ -27,7 +30,7 @@ units lj
 atom_style sphere
 dimension 3
 boundary p p p
-newton off
+newton {a.newton}
 comm_modify vel yes
 read_data {a.data_file}
 pair_style gran/hooke/history {r['kn']:.17g} {r['kt']:.17g} {r['gamma_n']:.17g} {r['gamma_t']:.17g} {r['mu']:.17g} 0
