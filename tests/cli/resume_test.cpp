@@ -13,45 +13,13 @@
 #include <sstream>
 #include <string>
 
-#ifndef RHEODEM_EXAMPLES_DIR
-#define RHEODEM_EXAMPLES_DIR "../examples"
-#endif
+#include "example_runner.hpp"
 
 namespace {
 
-std::string examples_dir() {
-  if (const char* e = std::getenv("RHEODEM_EXAMPLES_DIR")) return e;
-  return RHEODEM_EXAMPLES_DIR;
-}
-
-/// Run a command, return (exit status, stdout).
-std::pair<int, std::string> run(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-/// The JSON with the wall-clock keys removed (they are the only ones allowed to differ).
-std::string without_wall_clock(std::string json) {
-  for (const std::string key : {"\"wall_seconds\":", "\"particle_steps_per_second\":"}) {
-    const auto at = json.find(key);
-    if (at == std::string::npos) continue;
-    auto end = json.find_first_of(",}", at + key.size());
-    json.erase(at, end - at);
-  }
-  return json;
-}
-
-std::string example(const std::string& program) {
-  const std::string exe = examples_dir() + "/" + program;
-  INFO("example binary " << exe);
-  REQUIRE(std::filesystem::exists(exe));  // built with the tests (RHEODEM_BUILD_EXAMPLES): never skip
-  return exe;
-}
+using rheodem::testing::cli::example;
+using rheodem::testing::cli::run;
+using rheodem::testing::cli::without_wall_clock;
 
 void check_resume(const std::string& program, const std::string& args, const std::string& half,
                   const std::string& full) {

@@ -11,45 +11,13 @@
 #include <sstream>
 #include <string>
 
-#ifndef RHEODEM_EXAMPLES_DIR
-#define RHEODEM_EXAMPLES_DIR "../examples"
-#endif
+#include "example_runner.hpp"
 
 namespace {
 
-std::string vtp_examples_dir() {
-  if (const char* e = std::getenv("RHEODEM_EXAMPLES_DIR")) return e;
-  return RHEODEM_EXAMPLES_DIR;
-}
-
-/// Run a command, return (exit status, stdout).
-std::pair<int, std::string> vtp_run(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>/dev/null").c_str(), "r");
-  REQUIRE(p != nullptr);
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-/// The JSON with the wall-clock keys removed (they are the only ones allowed to differ).
-std::string vtp_without_wall_clock(std::string json) {
-  for (const std::string key : {"\"wall_seconds\":", "\"particle_steps_per_second\":"}) {
-    const auto at = json.find(key);
-    if (at == std::string::npos) continue;
-    auto end = json.find_first_of(",}", at + key.size());
-    json.erase(at, end - at);
-  }
-  return json;
-}
-
-std::string vtp_example(const std::string& program) {
-  const std::string exe = vtp_examples_dir() + "/" + program;
-  INFO("example binary " << exe);
-  REQUIRE(std::filesystem::exists(exe));  // built with the tests (RHEODEM_BUILD_EXAMPLES): never skip
-  return exe;
-}
+using rheodem::testing::cli::example;
+using rheodem::testing::cli::run;
+using rheodem::testing::cli::without_wall_clock;
 
 std::string vtp_slurp(const std::filesystem::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -74,16 +42,16 @@ std::size_t vtp_count(const std::string& text, const std::string& what) {
 }  // namespace
 
 TEST_CASE("homogeneous_shear --vtk x.vtp --vtk-every N --contacts c.vtp: the files, and the same JSON") {
-  const std::string exe = vtp_example("homogeneous_shear");
+  const std::string exe = example("homogeneous_shear");
   const auto d = vtp_scratch("hs");
   // --box 4 (~40 particles) --warmup 0.02 --strain 0.04: a few hundred steps in total
   const std::string args = " --box 4 --nu 0.5 --warmup 0.02 --strain 0.04 --sample-every 10 --json";
-  const auto [s0, plain] = vtp_run(exe + args);
+  const auto [s0, plain] = run(exe + args);
   REQUIRE(s0 == 0);
   const std::string x = (d / "x.vtp").string(), c = (d / "c.vtp").string();
-  const auto [s1, with_files] = vtp_run(exe + args + " --vtk " + x + " --vtk-every 25 --contacts " + c);
+  const auto [s1, with_files] = run(exe + args + " --vtk " + x + " --vtk-every 25 --contacts " + c);
   REQUIRE(s1 == 0);
-  CHECK(vtp_without_wall_clock(with_files) == vtp_without_wall_clock(plain));
+  CHECK(without_wall_clock(with_files) == without_wall_clock(plain));
   CHECK(std::filesystem::exists(x));
   CHECK(std::filesystem::exists(c));
   CHECK(std::filesystem::exists(d / "x_000000.vtp"));
@@ -99,24 +67,24 @@ TEST_CASE("homogeneous_shear --vtk x.vtp --vtk-every N --contacts c.vtp: the fil
   CHECK(vtp_slurp(x).rfind("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\"", 0) == 0);
   CHECK(vtp_slurp(c).find("Name=\"normal_force\"") != std::string::npos);
   // the legacy writer still answers to any other extension
-  const auto [s2, legacy] = vtp_run(exe + args + " --vtk " + (d / "y.vtk").string());
+  const auto [s2, legacy] = run(exe + args + " --vtk " + (d / "y.vtk").string());
   REQUIRE(s2 == 0);
   CHECK(vtp_slurp(d / "y.vtk").rfind("# vtk DataFile Version 3.0\n", 0) == 0);
-  CHECK(vtp_without_wall_clock(legacy) == vtp_without_wall_clock(plain));
+  CHECK(without_wall_clock(legacy) == without_wall_clock(plain));
   std::filesystem::remove_all(d);
 }
 
 TEST_CASE("homogeneous_shear and couette_slice: bad --vtk-every / --contacts values exit 2") {
   for (const std::string program : {"homogeneous_shear", "couette_slice"}) {
     CAPTURE(program);
-    const std::string exe = vtp_example(program);
-    CHECK(vtp_run(exe + " --vtk a.vtk --vtk-every 10").first == 2);  // a series needs .vtp
-    CHECK(vtp_run(exe + " --vtk-every 10").first == 2);
-    CHECK(vtp_run(exe + " --vtk a.vtp --vtk-every 0").first == 2);
-    CHECK(vtp_run(exe + " --vtk a.vtp --vtk-every x").first == 2);
-    CHECK(vtp_run(exe + " --contacts c.vtk").first == 2);
-    CHECK(vtp_run(exe + " --contacts").first == 2);
-    const auto [h, usage] = vtp_run(exe + " --help");
+    const std::string exe = example(program);
+    CHECK(run(exe + " --vtk a.vtk --vtk-every 10").first == 2);  // a series needs .vtp
+    CHECK(run(exe + " --vtk-every 10").first == 2);
+    CHECK(run(exe + " --vtk a.vtp --vtk-every 0").first == 2);
+    CHECK(run(exe + " --vtk a.vtp --vtk-every x").first == 2);
+    CHECK(run(exe + " --contacts c.vtk").first == 2);
+    CHECK(run(exe + " --contacts").first == 2);
+    const auto [h, usage] = run(exe + " --help");
     CHECK(h == 0);
     CHECK(usage.find("--vtk-every") != std::string::npos);
     CHECK(usage.find("--contacts") != std::string::npos);
@@ -124,16 +92,16 @@ TEST_CASE("homogeneous_shear and couette_slice: bad --vtk-every / --contacts val
 }
 
 TEST_CASE("couette_slice --vtk x.vtp --vtk-every N --contacts c.vtp: the files, and the same JSON") {
-  const std::string exe = vtp_example("couette_slice");
+  const std::string exe = example("couette_slice");
   const auto d = vtp_scratch("cs");
   // the smallest slice, dt = t_c/15: the settling dominates, under a second per run (150 shear steps)
   const std::string args = " --box 5 --time 0.05 --warmup 0.01 --dt-fraction 15 --json";
-  const auto [s0, plain] = vtp_run(exe + args);
+  const auto [s0, plain] = run(exe + args);
   REQUIRE(s0 == 0);
-  const auto [s1, with_files] = vtp_run(exe + args + " --vtk " + (d / "x.vtp").string() + " --vtk-every 60 --contacts " +
+  const auto [s1, with_files] = run(exe + args + " --vtk " + (d / "x.vtp").string() + " --vtk-every 60 --contacts " +
                                         (d / "c.vtp").string());
   REQUIRE(s1 == 0);
-  CHECK(vtp_without_wall_clock(with_files) == vtp_without_wall_clock(plain));
+  CHECK(without_wall_clock(with_files) == without_wall_clock(plain));
   for (const char* f : {"x.vtp", "c.vtp", "x.pvd", "x_000000.vtp", "x_000001.vtp", "x_000002.vtp"})
     CHECK_MESSAGE(std::filesystem::exists(d / f), f);
   std::filesystem::remove_all(d);
