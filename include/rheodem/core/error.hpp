@@ -62,43 +62,44 @@ public:
 };
 
 namespace detail {
+/// The throw of the range checks below, out of line and cold: every validated parameter inlines
+/// only its comparisons, not the message building (a user TU compiles the checks of every
+/// parameter it sets; docs/performance.md, Compile time).
+[[noreturn, gnu::cold, gnu::noinline]] inline void throw_out_of_range(std::string_view name, double v, double lo,
+                                                                     double hi, char open, char close) {
+  rheodem::detail::message_builder os;
+  os << "in " << open << lo << ", " << hi << close;
+  throw domain_error(name, v, os.str());
+}
+[[noreturn, gnu::cold, gnu::noinline]] inline void throw_domain(std::string_view name, double v,
+                                                               std::string_view range) {
+  throw domain_error(name, v, range);
+}
 inline void require_finite(std::string_view name, double v) {
-  if (!std::isfinite(v)) throw domain_error(name, v, "finite");
+  if (!std::isfinite(v)) throw_domain(name, v, "finite");
 }
 /// lo < v < hi (open interval).
 inline void require_open(std::string_view name, double v, double lo, double hi) {
   require_finite(name, v);
-  if (!(v > lo && v < hi)) {
-    rheodem::detail::message_builder os;
-    os << "in (" << lo << ", " << hi << ")";
-    throw domain_error(name, v, os.str());
-  }
+  if (!(v > lo && v < hi)) throw_out_of_range(name, v, lo, hi, '(', ')');
 }
 /// lo <= v <= hi (closed interval).
 inline void require_closed(std::string_view name, double v, double lo, double hi) {
   require_finite(name, v);
-  if (!(v >= lo && v <= hi)) {
-    rheodem::detail::message_builder os;
-    os << "in [" << lo << ", " << hi << "]";
-    throw domain_error(name, v, os.str());
-  }
+  if (!(v >= lo && v <= hi)) throw_out_of_range(name, v, lo, hi, '[', ']');
 }
 /// lo < v <= hi.
 inline void require_half_open(std::string_view name, double v, double lo, double hi) {
   require_finite(name, v);
-  if (!(v > lo && v <= hi)) {
-    rheodem::detail::message_builder os;
-    os << "in (" << lo << ", " << hi << "]";
-    throw domain_error(name, v, os.str());
-  }
+  if (!(v > lo && v <= hi)) throw_out_of_range(name, v, lo, hi, '(', ']');
 }
 inline void require_positive(std::string_view name, double v) {
   require_finite(name, v);
-  if (!(v > 0)) throw domain_error(name, v, "> 0");
+  if (!(v > 0)) throw_domain(name, v, "> 0");
 }
 inline void require_non_negative(std::string_view name, double v) {
   require_finite(name, v);
-  if (!(v >= 0)) throw domain_error(name, v, ">= 0");
+  if (!(v >= 0)) throw_domain(name, v, ">= 0");
 }
 }  // namespace detail
 
