@@ -100,8 +100,9 @@ void BM_pair_forces_sampled(benchmark::State& st) {
   set_counters(st, s);
 }
 
-/// The same kernel with the native-width copy of the batched loop forced (2 lanes in a baseline
-/// x86-64 build) where the CPU would run the AVX2 copy: the gain of the run-time dispatch.
+/// The same kernel with the native copy forced where the CPU would run the AVX2 copy of the
+/// batched loop: in a baseline x86-64 build the scalar body (what a CPU without AVX2 runs), so the
+/// gain of the run-time dispatch; the 2-lane SSE2 loop with -DRHEODEM_NO_DISPATCH.
 template <class Law>
 void BM_pair_forces_native(benchmark::State& st) {
   const auto chosen = contact::batched_kernel();

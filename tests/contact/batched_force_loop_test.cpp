@@ -158,7 +158,8 @@ TEST_CASE_TEMPLATE("batched loop: a sheared dense box follows the scalar loop", 
   // ages tracked: trajectories, contact records and the sampled per-contact forces must agree.
   // With FMA the paths differ by round-off that the chaotic dynamics amplifies; 1e-9 relative
   // leaves a factor 10⁶ over the 1e-15 start for the growth over ~8 collision times.
-  // Every copy of the batched loop this build has and this CPU runs (force_loop.hpp).
+  // Every copy of the loop this build has and this CPU runs (detail/isa.hpp; in a baseline x86-64
+  // build "native" is the scalar body, which a CPU without AVX2 runs).
   std::vector<contact::lanes_kernel> kernels{contact::lanes_kernel::native};
   if (contact::has_avx2_kernel && contact::batched_kernel() == contact::lanes_kernel::avx2)
     kernels.push_back(contact::lanes_kernel::avx2);

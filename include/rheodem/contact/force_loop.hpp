@@ -200,7 +200,8 @@ double pair_forces_at(particles& p, const neighbor::verlet_list& nl, std::vector
   [[maybe_unused]] const lanes_kernel kernel = batched_kernel();
   // Evaluate-only passes (initialisation, re-sampling: rare) take the scalar body, which gives the
   // batched loop's bits without FMA (and round-off-close ones with it), so each user TU compiles
-  // the batched loop once per instruction set (about a second each, docs/performance.md).
+  // the batched loop once (about a second each, docs/performance.md): at its native width, or in
+  // a baseline x86-64 build for AVX2 only, the scalar body standing in on a CPU without AVX2.
   auto run = [&](std::size_t b, std::size_t e, vec3* F, vec3* T) {
 #if RHEODEM_HAS_LANES
     if constexpr (law_detail::vectorizable<Law>() && Commit) {
@@ -208,9 +209,11 @@ double pair_forces_at(particles& p, const neighbor::verlet_list& nl, std::vector
       if (kernel == lanes_kernel::avx2)
         return batched_pairs_avx2<Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
                                                              shift.data(), b, e, F, T);
-#endif
+      return body(std::size_t{b}, e, F, T);
+#else
       return batched_pairs_native<Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
                                                              shift.data(), b, e, F, T);
+#endif
     } else
 #endif
       return body(std::size_t{b}, e, F, T);

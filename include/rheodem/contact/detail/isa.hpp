@@ -2,12 +2,16 @@
 // place where an ISA is named (the laws and the loop above it never are).
 //
 // A header-only library is compiled by its user, most often for the x86-64 baseline (SSE2,
-// 2 lanes). Such a build instantiates the batched loop twice (contact/force_loop.hpp:
-// batched_pairs_native, batched_pairs_avx2): at the native width and, under
-// [[gnu::target("avx2")]], with 4 lanes; batched_kernel() picks the AVX2 copy once where the CPU
-// has it. target("avx2") does not enable FMA, so both copies compute the scalar loop's bits.
-// -DRHEODEM_NO_DISPATCH keeps only the native copy. The lane types themselves (their width,
-// the one intrinsic they need, a correctly rounded sqrt) are in contact/lanes.hpp.
+// 2 lanes). Such a build carries one copy of the batched loop, compiled under
+// [[gnu::target("avx2")]] with 4 lanes (contact/detail/batched_pairs.hpp: batched_pairs_avx2),
+// which batched_kernel() picks once where the CPU has AVX2; on a CPU without it the loop takes the
+// scalar body (contact/force_loop.hpp), not a 2-lane SSE2 copy: every CPU since 2013-15 has AVX2,
+// and each copy of the batched loop costs every user TU about a tenth of its compile time
+// (docs/performance.md, Compile time). target("avx2") does not enable FMA, so the AVX2 copy
+// computes the scalar body's bits. A build for the CPU it runs on (-march=native), or one with
+// -DRHEODEM_NO_DISPATCH (an old CPU: its 2 SSE2 lanes, no AVX2 copy), has the batched loop at its
+// native width only. The lane types themselves (their width, the one intrinsic they need, a
+// correctly rounded sqrt) are in contact/lanes.hpp.
 #pragma once
 
 #include "rheodem/contact/lanes.hpp"
@@ -21,10 +25,11 @@
 
 namespace rheodem::contact {
 
-/// Which copy of the batched force loop runs: `native` (the lane width the code is compiled for:
-/// 2 in a baseline x86-64 build) or `avx2` (4 lanes; only in a baseline x86-64 build, chosen at
-/// start-up where the CPU has AVX2). Both give the same bits; tests and benchmarks may force one
-/// (forcing avx2 on a CPU without AVX2 would stop at an illegal instruction).
+/// Which copy of the force loop runs for a vectorizable law: `native` (the batched loop at the
+/// lane width the code is compiled for; in a baseline x86-64 build, which has no such copy, the
+/// scalar body) or `avx2` (4 lanes; only in a baseline x86-64 build, chosen at start-up where the
+/// CPU has AVX2). All give the same bits; tests and benchmarks may force one (forcing avx2 on a
+/// CPU without AVX2 would stop at an illegal instruction).
 enum class lanes_kernel { native, avx2 };
 inline lanes_kernel& batched_kernel() noexcept {
   static lanes_kernel k = [] {
@@ -42,6 +47,7 @@ inline constexpr bool has_avx2_kernel = RHEODEM_LANES_DISPATCH;
 inline const char* batched_kernel_name() noexcept {
 #if RHEODEM_HAS_LANES
   if (batched_kernel() == lanes_kernel::avx2) return "avx2, 4 lanes";
+  if (RHEODEM_LANES_DISPATCH) return "scalar (no AVX2 on this CPU)";
   return lanes::width == 8 ? "native, 8 lanes" : lanes::width == 4 ? "native, 4 lanes" : "native, 2 lanes";
 #else
   return "scalar";
