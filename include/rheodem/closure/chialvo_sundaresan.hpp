@@ -29,6 +29,7 @@
 //    They describe this project's linear spring–dashpot spheres with e = 0.7; the paper's own
 //    values may differ. The form of φ_c(μ_p) and μ_c(μ_p) (exponential in μ_p) is ours, and so
 //    are the restitution factor and the optional e-shift of φ_c (params).
+// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -166,6 +167,7 @@ struct response {
 };
 
 /// Stress of the state (ν, ∇u, μ_p, d, ρ_s) for particles of normal stiffness k_n.
+template <int = 0>
 inline response evaluate(const flow_state& s, double k_n, const params& p = {}) {
   closure::detail::require_material(s);
   rheodem::detail::require_positive("k_n", k_n);
@@ -189,6 +191,7 @@ inline response evaluate(const flow_state& s, double k_n, const params& p = {}) 
 }
 
 /// Same, with the stiffness given as k* = k_n/(ρ_s d³ |γ̇|²) (the thesis' "shear rate" axis).
+template <int = 0>
 inline response evaluate_kstar(const flow_state& s, double kstar, const params& p = {}) {
   rheodem::detail::require_positive("kstar", kstar);
   closure::detail::require_material(s);

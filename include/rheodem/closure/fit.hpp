@@ -109,6 +109,7 @@ struct polynomial_fit {
   Eigen::VectorXd coefficients;  ///< c_0, c_1, ..., c_degree
   double relative_error = 0;
 
+  template <int = 0>
   double operator()(double x) const noexcept {
     double v = 0.0;
     for (Eigen::Index k = coefficients.size() - 1; k >= 0; --k) v = v * x + coefficients(k);

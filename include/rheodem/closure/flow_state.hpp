@@ -5,6 +5,13 @@
 // deviator (thesis 4.17, with the δ_ij the thesis left out). Simple shear u_x = γ̇ y gives
 // L_xy = γ̇ and D:D = S:S = γ̇²/2, |γ̇| = √(2 D:D) = γ̇. Stresses are compression-positive, so
 // in simple shear σ_xy < 0 and the reported shear stress is τ = −σ_xy.
+//
+// Lazy instantiation: the closures' functions whose signature or body uses Eigen are templates
+// (template <int = 0>, called as f(x)) only so that a translation unit instantiates the Eigen
+// expressions of the functions it calls: GCC instantiates what a non-template inline body uses at
+// the end of every TU, called or not, and header-only code pays its compile time in every user's
+// TU (docs/performance.md, Compile time). A function that calls one of them is a template too;
+// pure double arithmetic stays plain inline. The other closure headers refer here.
 #pragma once
 
 #include <Eigen/Core>
@@ -31,27 +38,32 @@ struct flow_state {
 };
 
 /// D = ½(L + Lᵀ).
+template <int = 0>
 inline Eigen::Matrix3d rate_of_strain(const Eigen::Matrix3d& L) noexcept {
   return 0.5 * (L + L.transpose());
 }
 
 /// Deviator A − ⅓ tr(A) I of any tensor (for D this is S of Eq. 4.17).
+template <int = 0>
 inline Eigen::Matrix3d deviator(const Eigen::Matrix3d& A) noexcept {
   return A - (A.trace() / 3.0) * Eigen::Matrix3d::Identity();
 }
 
 /// A:B = A_ij B_ij.
+template <int = 0>
 inline double double_dot(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) noexcept {
   return (A.array() * B.array()).sum();
 }
 
 /// |γ̇| = √(½ γ̇_ij γ̇_ij) with γ̇_ij = 2 D_ij, i.e. √(2 D:D) (thesis 4.38).
+template <int = 0>
 inline double shear_rate_magnitude(const Eigen::Matrix3d& L) noexcept {
   const Eigen::Matrix3d D = rate_of_strain(L);
   return std::sqrt(2.0 * double_dot(D, D));
 }
 
 /// Velocity gradient of simple shear u_x = γ̇ y: L_xy = γ̇, all else 0.
+template <int = 0>
 inline Eigen::Matrix3d simple_shear(double gdot) noexcept {
   Eigen::Matrix3d L = Eigen::Matrix3d::Zero();
   L(0, 1) = gdot;
@@ -59,17 +71,21 @@ inline Eigen::Matrix3d simple_shear(double gdot) noexcept {
 }
 
 /// Reported shear stress of a compression-positive stress in simple shear: τ = −σ_xy.
+template <int = 0>
 inline double shear_stress(const Eigen::Matrix3d& sigma) noexcept { return -sigma(0, 1); }
 
 /// Mean normal stress p = tr σ / 3.
+template <int = 0>
 inline double mean_stress(const Eigen::Matrix3d& sigma) noexcept { return sigma.trace() / 3.0; }
 
 namespace detail {
+template <int = 0>
 inline void require_finite(std::string_view name, const Eigen::Matrix3d& A) {
   for (int i = 0; i < 9; ++i)
     if (!std::isfinite(A.data()[i])) throw domain_error(name, A.data()[i], "finite (every component)");
 }
 /// Checks shared by every closure: e ∈ (0, 1], d > 0, ρ_s > 0, finite ∇u.
+template <int = 0>
 inline void require_material(const flow_state& s) {
   rheodem::detail::require_half_open("e", s.e, 0.0, 1.0);
   rheodem::detail::require_positive("d", s.d);

@@ -12,6 +12,7 @@
 // constant_mod.f), ν_min = 0.5 (MFIX EPS_F_MIN), φ = 28.5° (OpenFOAM JJ tutorial; not confirmed
 // from S&S 2003 itself), ν_max = 0.65. In simple shear the reduced form gives τ/p_c = sin φ at any
 // γ̇: the stress is rate-independent. S = 0 is regularised as √(S:S + ε²), ε = strain_rate_floor.
+// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -61,6 +62,7 @@ inline double critical_pressure(double nu, const params& p = {}) {
 inline double sin_phi(const params& p) noexcept { return std::sin(p.phi_deg * std::numbers::pi / 180.0); }
 
 /// Reduced form (4.33): σ = p_c [I − √2 sinφ S/√(S:S + ε²)], compression-positive.
+template <int = 0>
 inline Eigen::Matrix3d stress(const flow_state& st, const params& p = {}) {
   closure::detail::require_finite("grad_u", st.grad_u);
   const double pc = critical_pressure(st.nu, p);
@@ -71,6 +73,7 @@ inline Eigen::Matrix3d stress(const flow_state& st, const params& p = {}) {
 }
 
 /// Full S&S 2003 form with dilatancy exponent n and the Savage fluctuation term T/d².
+template <int = 0>
 inline Eigen::Matrix3d stress_full(const flow_state& st, const params& p = {}) {
   closure::detail::require_finite("grad_u", st.grad_u);
   rheodem::detail::require_non_negative("T", st.T);

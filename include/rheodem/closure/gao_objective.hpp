@@ -6,6 +6,7 @@
 //
 // The γ term is traceless, so tr σ^f = 3ασ0 for every γ. With γ = 0 the model is linear and is
 // inverted by rop::total_from_fluid / total_from_solid with these α, β.
+// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -31,6 +32,7 @@ inline coefficients gao_coefficients(double rho, double gamma = 0.0) {
 
 /// Fluidlike stress (4.2). Needs σ0 = tr σ/3 > 0 (b is normalised by it; granular stress is
 /// compressive).
+template <int = 0>
 inline Eigen::Matrix3d fluid_stress(const Eigen::Matrix3d& sigma, const coefficients& c) {
   closure::detail::require_finite("sigma", sigma);
   rheodem::detail::require_finite("alpha", c.alpha);
@@ -44,6 +46,7 @@ inline Eigen::Matrix3d fluid_stress(const Eigen::Matrix3d& sigma, const coeffici
   return s0 * (c.alpha * I + c.beta * b + c.gamma * (b2 - (b2.trace() / 3.0) * I));  // (4.2), (4.8)
 }
 
+template <int = 0>
 inline rop::parts split(const Eigen::Matrix3d& sigma, const coefficients& c) {
   rop::parts out;
   out.fluid = fluid_stress(sigma, c);

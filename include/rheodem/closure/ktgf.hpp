@@ -14,6 +14,7 @@
 //   J     = 48/√π η(1−η) ρ_s ν² g0 T^{3/2} / d                                 (4.25)
 // with η = (1+e)/2 (4.20). Every coefficient is a power of T times a function of ν alone, which
 // `scaled_coefficients` exposes so the PTE can be solved in closed form (pte.hpp).
+// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -110,6 +111,7 @@ inline double conductivity(const flow_state& s, const params& p = {}) { return e
 inline double dissipation(const flow_state& s, const params& p = {}) { return evaluate(s, p).dissipation; }
 
 /// Fluidlike stress σ^f = [p − η μ_b tr D] I − 2 μ_s S (4.16 corrected), compression-positive.
+template <int = 0>
 inline Eigen::Matrix3d stress(const flow_state& s, const params& p = {}) {
   closure::detail::require_finite("grad_u", s.grad_u);
   detail::check_T(s.T);

@@ -9,6 +9,7 @@
 // incompressible; for a compressible ∇u the direction is taken from the deviator S, so that
 // tr σ/3 = P always. At |γ̇| → 0 the direction is regularised with √(2 S:S + ε²).
 // P is supplied (Jop–DEM) or taken from the KTGF at the PTE steady temperature (Jop–KT).
+// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -61,6 +62,7 @@ struct response {
 };
 
 /// Stress at pressure P for the state's ∇u, d, ρ_s (Jop–DEM when P comes from DEM).
+template <int = 0>
 inline response evaluate(const flow_state& s, double P, const params& p = {}) {
   check(p);
   closure::detail::require_finite("grad_u", s.grad_u);
@@ -80,6 +82,7 @@ inline response evaluate(const flow_state& s, double P, const params& p = {}) {
 }
 
 /// Jop–KT: P = Lun pressure at the PTE steady temperature of the state (state.T is ignored).
+template <int = 0>
 inline response evaluate_kt(const flow_state& s, const pte::options& o = {}, const params& p = {}) {
   const flow_state st = pte::with_steady_temperature(s, o);
   return evaluate(st, ktgf::pressure(st, o.kt), p);

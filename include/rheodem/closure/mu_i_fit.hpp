@@ -10,6 +10,7 @@
 // reduced chi-square (the convention of scipy's curve_fit with absolute_sigma = False): the scatter
 // of the data about the law enters even when the error bars underestimate it. ln I0 is fitted so
 // that I0 stays positive; its error is carried to I0 by the delta method.
+// The functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,6 +47,7 @@ struct dilatancy_fit {
 namespace fit_detail {
 
 /// The weights 1/σ (all 1 without errors); a non-positive or non-finite σ is refused.
+template <int = 0>
 inline std::vector<double> inverse_sigmas(std::span<const double> err, std::size_t n, const char* name) {
   std::vector<double> w(n, 1.0);
   if (err.empty()) return w;
@@ -59,6 +61,7 @@ inline std::vector<double> inverse_sigmas(std::span<const double> err, std::size
   return w;
 }
 
+template <int = 0>
 inline void require_samples(std::span<const double> I, std::span<const double> y, std::size_t min_n, const char* y_name) {
   if (I.size() != y.size())
     throw domain_error(std::string("size of ") + y_name, static_cast<double>(y.size()),

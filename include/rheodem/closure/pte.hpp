@@ -17,6 +17,7 @@
 // (γ̇² in simple shear): it doubles the production and is what reproduces the thesis' Table 4.1
 // "PTE solution" column through Eq. 4.28 (docs/physics.md, Table 4.1 and corrections (e)). Use
 // it only for that.
+// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -76,6 +77,7 @@ struct balance {
 };
 
 namespace detail {
+template <int = 0>
 inline double shear_invariant(const Eigen::Matrix3d& A, strain_invariant inv) noexcept {
   const double aa = double_dot(A, A);
   return inv == strain_invariant::gdot_squared ? 2.0 * aa : aa;
@@ -89,6 +91,7 @@ inline double relative_residual(const balance& b, double T) noexcept {
 
 /// Builds the balance; throws domain_error for an invalid state, and for e = 1 (J_coll ≡ 0: no
 /// steady state exists under shear, T grows without bound).
+template <int = 0>
 inline balance make_balance(const flow_state& s, const options& o = {}) {
   closure::detail::require_material(s);
   const ktgf::scaled k = ktgf::scaled_coefficients(s, o.kt);
@@ -105,6 +108,7 @@ inline balance make_balance(const flow_state& s, const options& o = {}) {
 
 /// Algebraic granular temperature (4.28–4.32), MFIX `GT_ALGEBRAIC`; "S_ii" and "S_ijS_ij" there
 /// are tr D and D:D of the full D (MFIX GT_ALGEBRAIC; docs/physics.md, corrections (g)).
+template <int = 0>
 inline double algebraic_temperature(const flow_state& s, const options& o = {}) {
   closure::detail::require_material(s);
   if (!(s.e < 1.0)) throw domain_error("e", s.e, "< 1 for the algebraic temperature (K4 = 0 at e = 1)");
@@ -136,6 +140,7 @@ struct newton_options {
 /// Steady temperature by Newton on x = √T for r(x) = a x + c − J x² (the balance divided by √T),
 /// safeguarded by bisection inside a bracket [lo, hi] with r(lo) ≥ 0 > r(hi): r is concave with
 /// r(0) = c ≥ 0, so the positive root is unique and any positive start converges.
+template <int = 0>
 inline result steady_temperature(const flow_state& s, const options& o = {}, const newton_options& n = {}) {
   const balance b = make_balance(s, o);
   rheodem::detail::require_finite("T0", n.T0);
@@ -179,6 +184,7 @@ struct euler_options {
 /// the stability bound 2/λ of the linearised balance first (domain_error if violated); the
 /// automatic one is dt_fraction/λ. Throws convergence_error when max_steps is reached or T leaves
 /// (0, ∞).
+template <int = 0>
 inline result explicit_euler(const flow_state& s, const options& o = {}, const euler_options& eo = {}) {
   const balance b = make_balance(s, o);
   rheodem::detail::require_finite("dt", eo.dt);
@@ -208,6 +214,7 @@ inline result explicit_euler(const flow_state& s, const options& o = {}, const e
 }
 
 /// The state with T replaced by the steady temperature (Newton solver).
+template <int = 0>
 inline flow_state with_steady_temperature(flow_state s, const options& o = {}) {
   s.T = steady_temperature(s, o).T;
   return s;

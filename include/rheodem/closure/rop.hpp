@@ -15,6 +15,7 @@
 // noise) becomes a 100 % error in σ.
 //
 // The split is linear in σ, so it needs no σ0 ≠ 0 and commutes with rotations (objective).
+// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -52,6 +53,7 @@ struct parts {
 };
 
 /// Linear objective split with given coefficients (4.12–4.13; also Gao's 4.2–4.3 with γ = 0).
+template <int = 0>
 inline parts split(const Eigen::Matrix3d& sigma, double a, double b) {
   closure::detail::require_finite("sigma", sigma);
   rheodem::detail::require_finite("alpha", a);
@@ -63,9 +65,11 @@ inline parts split(const Eigen::Matrix3d& sigma, double a, double b) {
   return out;
 }
 /// ROP split at order parameter ρ.
+template <int = 0>
 inline parts split(const Eigen::Matrix3d& sigma, double rho) { return split(sigma, alpha(rho), beta(rho)); }
 
 /// Total stress from the fluidlike part: σ0 = tr σ^f/(3α), σ = (σ^f − (α−β) σ0 I)/β.
+template <int = 0>
 inline Eigen::Matrix3d total_from_fluid(const Eigen::Matrix3d& fluid, double a, double b) {
   closure::detail::require_finite("sigma_fluid", fluid);
   rheodem::detail::require_finite("alpha", a);
@@ -75,6 +79,7 @@ inline Eigen::Matrix3d total_from_fluid(const Eigen::Matrix3d& fluid, double a, 
   const double s0 = fluid.trace() / (3.0 * a);
   return (fluid - ((a - b) * s0) * Eigen::Matrix3d::Identity()) / b;
 }
+template <int = 0>
 inline Eigen::Matrix3d total_from_fluid(const Eigen::Matrix3d& fluid, double rho) {
   check_op(rho);
   if (!(rho < beta_root)) {
@@ -85,6 +90,7 @@ inline Eigen::Matrix3d total_from_fluid(const Eigen::Matrix3d& fluid, double rho
 }
 
 /// Total stress from the solidlike part: σ0 = tr σ^s/(3(1−α)), σ = (σ^s − (β−α) σ0 I)/(1−β).
+template <int = 0>
 inline Eigen::Matrix3d total_from_solid(const Eigen::Matrix3d& solid, double a, double b) {
   closure::detail::require_finite("sigma_solid", solid);
   rheodem::detail::require_finite("alpha", a);
@@ -96,6 +102,7 @@ inline Eigen::Matrix3d total_from_solid(const Eigen::Matrix3d& solid, double a, 
   const double s0 = solid.trace() / (3.0 * (1.0 - a));
   return (solid - ((b - a) * s0) * Eigen::Matrix3d::Identity()) / (1.0 - b);
 }
+template <int = 0>
 inline Eigen::Matrix3d total_from_solid(const Eigen::Matrix3d& solid, double rho) {
   return total_from_solid(solid, alpha(rho), beta(rho));
 }

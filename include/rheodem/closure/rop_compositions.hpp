@@ -3,6 +3,7 @@
 //   ROP-KT : σ^f from the KTGF (ktgf.hpp) at the state's T, or at the PTE steady T;
 //   ROP-FSM: σ^s from the FSM (fsm.hpp), reduced 4.33 form or full S&S form;
 //   ROP-DEM: σ^f or σ^s measured in DEM.
+// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,6 +22,7 @@ struct composed {
 };
 
 /// ROP-KT at the state's temperature.
+template <int = 0>
 inline composed rop_kt(const flow_state& s, const ktgf::params& kt = {}) {
   composed c;
   c.fluid = ktgf::stress(s, kt);
@@ -31,6 +33,7 @@ inline composed rop_kt(const flow_state& s, const ktgf::params& kt = {}) {
 }
 
 /// ROP-KT at the PTE steady temperature (the thesis' flow chart, Fig. 4.6); state.T is ignored.
+template <int = 0>
 inline composed rop_kt_steady(const flow_state& s, const pte::options& o = {}) {
   return rop_kt(pte::with_steady_temperature(s, o), o.kt);
 }
@@ -38,6 +41,7 @@ inline composed rop_kt_steady(const flow_state& s, const pte::options& o = {}) {
 enum class fsm_form { reduced_4_33, full_ss2003 };
 
 /// ROP-FSM: σ^s from the FSM, total from the solid-side inverse.
+template <int = 0>
 inline composed rop_fsm(const flow_state& s, const fsm::params& f = {}, fsm_form form = fsm_form::reduced_4_33) {
   composed c;
   c.solid = form == fsm_form::reduced_4_33 ? fsm::stress(s, f) : fsm::stress_full(s, f);
@@ -48,8 +52,10 @@ inline composed rop_fsm(const flow_state& s, const fsm::params& f = {}, fsm_form
 }
 
 /// ROP-DEM: total stress from a measured fluidlike part at order parameter ρ.
+template <int = 0>
 inline Eigen::Matrix3d rop_dem_from_fluid(const Eigen::Matrix3d& fluid, double rho) { return total_from_fluid(fluid, rho); }
 /// ROP-DEM: total stress from a measured solidlike part at order parameter ρ.
+template <int = 0>
 inline Eigen::Matrix3d rop_dem_from_solid(const Eigen::Matrix3d& solid, double rho) { return total_from_solid(solid, rho); }
 
 }  // namespace rheodem::closure::rop
