@@ -289,6 +289,28 @@ TEST_CASE("pvd series: three entries, files relative to the .pvd's folder") {
   std::filesystem::remove_all(d);
 }
 
+TEST_CASE("pvd series: an entry's name relative to the .pvd's folder is what std::filesystem computes") {
+  // io/detail/paths.hpp does lexically what fs::absolute + lexically_relative did (the header no
+  // longer includes <filesystem>): absolute and relative, ".", "..", repeated slashes, a parent.
+  namespace fs = std::filesystem;
+  auto reference = [](const std::string& file, const std::string& pvd) {
+    const fs::path dir = fs::absolute(fs::path(pvd)).parent_path();
+    const fs::path rel = fs::absolute(fs::path(file)).lexically_normal().lexically_relative(dir.lexically_normal());
+    return rel.generic_string();
+  };
+  const char* cases[][2] = {{"x_0.vtp", "x.pvd"},          {"frames/run_2.vtp", "run.pvd"},
+                            {"/tmp/d/frames/r.vtp", "/tmp/d/run.pvd"}, {"/tmp/d/a&b.vtp", "/tmp/d/frames/q.pvd"},
+                            {"./a/./b.vtp", "a/c.pvd"},    {"a/../b.vtp", "c/d/e.pvd"},
+                            {"../up.vtp", "x.pvd"},        {"b.vtp", "../o/x.pvd"},
+                            {"/x.vtp", "/x.pvd"},          {"//tmp//d/f.vtp", "/tmp/d/g/h.pvd"},
+                            {"/a/b/c.vtp", "/a/b/c/d.pvd"}, {"a/b", "a/b/x.pvd"}};
+  for (const auto& c : cases) {
+    CAPTURE(c[0]);
+    CAPTURE(c[1]);
+    CHECK(io::detail::relative_to_folder_of(c[0], c[1]) == reference(c[0], c[1]));
+  }
+}
+
 #ifndef RHEODEM_VTK_READER_DIR
 #define RHEODEM_VTK_READER_DIR ""
 #endif

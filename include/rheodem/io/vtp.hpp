@@ -32,7 +32,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <ostream>
 #include <string>
@@ -43,6 +42,7 @@
 #include "rheodem/contact/for_each_contact.hpp"
 #include "rheodem/core/error.hpp"
 #include "rheodem/core/particles.hpp"
+#include "rheodem/io/detail/paths.hpp"
 #include "rheodem/measure/order_parameter.hpp"
 
 namespace rheodem::io {
@@ -327,21 +327,12 @@ public:
       f.close();
       if (!f) throw io_error("pvd_series: writing '" + tmp + "' failed");
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path_, ec);
-    if (ec) throw io_error("pvd_series: cannot rename '" + tmp + "' to '" + path_ + "': " + ec.message());
+    if (std::rename(tmp.c_str(), path_.c_str()) != 0)
+      throw io_error("pvd_series: cannot rename '" + tmp + "' to '" + path_ + "'");
   }
 
 private:
-  std::string relative_to_pvd(const std::string& file) const {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::path dir = fs::absolute(fs::path(path_), ec).parent_path();
-    const fs::path abs = fs::absolute(fs::path(file), ec);
-    if (ec) return file;
-    const fs::path rel = abs.lexically_normal().lexically_relative(dir.lexically_normal());
-    return rel.empty() ? abs.lexically_normal().generic_string() : rel.generic_string();
-  }
+  std::string relative_to_pvd(const std::string& file) const { return detail::relative_to_folder_of(file, path_); }
   std::string path_;
   std::vector<entry> entries_;
 };
