@@ -5,7 +5,7 @@
 // compiles out the rest: no history array for frictionless laws without OP tracking, no torque
 // for laws without a tangential force, no sample writes unless `Sample`.
 //
-// Two kinds of evaluation (the template bool Commit):
+// Two kinds of evaluation (the template bool Commit of pair_forces):
 //  * a time step's (Commit = true): each interacting contact's history advances by dt × its
 //    contact-point velocity over the step, its age by dt, its stuck flag is set, and the record of
 //    a contact that has ended is cleared;
@@ -75,22 +75,28 @@ namespace loop_detail {
 
 /// pair_forces with sampling as a run-time switch (samples == nullptr: none written), so that a
 /// user TU compiles each copy of the loop once rather than once with and once without samples.
-template <bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
-double pair_forces_at(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
-                      std::vector<contact_sample>* const samples, const typename Law::params& prm,
-                      const Boundary& box, double dt, step_motion step, vec3* force_out, vec3* torque_out,
-                      force_scratch& scratch) {
+/// The kind of evaluation, `commit` (a time step's), is std::true_type or std::false_type where
+/// the scalar body is the law's hot path (a law without lanes: two instantiations, no test per
+/// contact), and a run-time bool where the batched loop runs the time steps (the scalar body
+/// then serves the rare evaluate-only passes and a CPU without AVX2, compiled once, not twice).
+template <bool SeparateStep, class Law, class Commit, class Boundary, class Record>
+double pair_forces_run(const Commit commit, particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
+                       std::vector<contact_sample>* const samples, const typename Law::params& prm,
+                       const Boundary& box, double dt, step_motion step, vec3* force_out, vec3* torque_out,
+                       force_scratch& scratch) {
   static_assert(contact_law<Law>, "the contact law does not satisfy the contract of contact/law.hpp");
   using loop_detail::branch;
   using loop_detail::listed_pair;
   constexpr bool keep_records = Record::stores;
-  constexpr bool write_records = keep_records && Commit;
+  // A time step with records writes them (ages, stuck flags, ended contacts); `commit` is tested
+  // only where the records exist (if constexpr (keep_records)), and is a constant but for a law
+  // with lanes (see above).
   constexpr bool tangential = Law::has_tangential;
   constexpr bool spin = law_detail::uses_spin<Law>();
   [[maybe_unused]] constexpr bool extra = law_detail::extra_torques<Law>();
   static_assert(!law_detail::reaches_beyond_contact<Law>() || keep_records,
                 "a law that reaches beyond contact needs contact records (their touching flag)");
-  const double dt_history = Commit ? dt : 0.0;  // evaluate-only: the stored history as it is
+  const double dt_history = commit ? dt : 0.0;  // evaluate-only: the stored history as it is
   [[maybe_unused]] const vec3* const vs = step.velocity;
   [[maybe_unused]] const vec3* const ws = step.omega;
   const std::size_t n = p.size();
@@ -135,8 +141,8 @@ double pair_forces_at(particles& p, const neighbor::verlet_list& nl, std::vector
         if (!active) {
           // A record not interacting is the default record (scatter and this reset keep it so):
           // only a contact that has just ended needs clearing.
-          if constexpr (write_records)
-            if (records[k].touching) records[k] = Record{};
+          if constexpr (keep_records)
+            if (commit && records[k].touching) records[k] = Record{};
           if (smp_out) smp_out[k] = {};
           continue;
         }
@@ -166,18 +172,22 @@ double pair_forces_at(particles& p, const neighbor::verlet_list& nl, std::vector
         }
         typename Law::template history<double> scratch_history{};
         auto& h = [&]() -> typename Law::template history<double>& {
-          if constexpr (write_records) return records[k].history();
-          else if constexpr (keep_records) return scratch_history = records[k].history();
-          else return scratch_history;
+          if constexpr (keep_records) {
+            if (commit) return records[k].history();
+            return scratch_history = records[k].history();
+          } else {
+            return scratch_history;
+          }
         }();
         const force_pair fp = Law::evaluate(prm, g, h, dt_history);
-        if constexpr (write_records) {
-          records[k].touching = true;
-          if constexpr (Record::tracked) {
-            records[k].age += dt;
-            records[k].stuck = fp.stuck;
+        if constexpr (keep_records)
+          if (commit) {
+            records[k].touching = true;
+            if constexpr (Record::tracked) {
+              records[k].age += dt;
+              records[k].stuck = fp.stuck;
+            }
           }
-        }
         const vec3 f = fp.fn + fp.ft;
         fi += f;
         F[j] -= f;
@@ -204,19 +214,19 @@ double pair_forces_at(particles& p, const neighbor::verlet_list& nl, std::vector
   // a baseline x86-64 build for AVX2 only, the scalar body standing in on a CPU without AVX2.
   auto run = [&](std::size_t b, std::size_t e, vec3* F, vec3* T) {
 #if RHEODEM_HAS_LANES
-    if constexpr (law_detail::vectorizable<Law>() && Commit) {
+    if constexpr (law_detail::vectorizable<Law>())
+      if (commit) {
 #if RHEODEM_LANES_DISPATCH
-      if (kernel == lanes_kernel::avx2)
-        return batched_pairs_avx2<Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
+        if (kernel == lanes_kernel::avx2)
+          return batched_pairs_avx2<true, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
                                                              shift.data(), b, e, F, T);
-      return body(std::size_t{b}, e, F, T);
 #else
-      return batched_pairs_native<Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
+        return batched_pairs_native<true, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
                                                              shift.data(), b, e, F, T);
 #endif
-    } else
+      }
 #endif
-      return body(std::size_t{b}, e, F, T);
+    return body(std::size_t{b}, e, F, T);
   };
   if (nt == 1) {
     max_ov = run(0, n, force_out, torque_out);
@@ -257,8 +267,13 @@ double pair_forces(particles& p, const neighbor::verlet_list& nl, std::vector<Re
                    std::vector<contact_sample>& samples, const typename Law::params& prm,
                    const Boundary& box, double dt, step_motion step, vec3* force_out, vec3* torque_out,
                    force_scratch& scratch) {
-  return loop_detail::pair_forces_at<Commit, SeparateStep, Law>(p, nl, records, Sample ? &samples : nullptr, prm, box,
-                                                                dt, step, force_out, torque_out, scratch);
+  std::vector<contact_sample>* const out = Sample ? &samples : nullptr;
+  if constexpr (RHEODEM_HAS_LANES && law_detail::vectorizable<Law>())
+    return loop_detail::pair_forces_run<SeparateStep, Law>(Commit, p, nl, records, out, prm, box, dt, step, force_out,
+                                                           torque_out, scratch);
+  else
+    return loop_detail::pair_forces_run<SeparateStep, Law>(std::bool_constant<Commit>{}, p, nl, records, out, prm, box,
+                                                           dt, step, force_out, torque_out, scratch);
 }
 
 }  // namespace rheodem::contact
