@@ -83,18 +83,13 @@ class pair_history_table {
 public:
   /// Gather the touching records of `list` (whose local indices map to ids via p.id).
   void gather(const particles& p, const verlet_list& list, const std::vector<Record>& records) {
-    gather_impl(p, list, records, [](std::size_t, std::size_t, std::size_t) { return vec3{}; }, false);
+    gather_impl(p, list, records, no_branch, false);
   }
   /// The same, keeping each entry's branch vector for the rebuild's matching of multi-image pairs
   /// (only where the list can hold several images of a partner).
   template <class Boundary>
   void gather(const particles& p, const Boundary& box, const verlet_list& list, const std::vector<Record>& records) {
-    gather_impl(
-        p, list, records,
-        [&](std::size_t i, std::size_t j, std::size_t k) {
-          return p.position[i] - (p.position[j] + box.image_shift(list.image[k]));
-        },
-        list.lists_several_images());
+    gather_impl(p, list, records, branch_vector(p, box, list), list.lists_several_images());
   }
 
   /// Replace the table by explicit entries (checkpoint restart).
@@ -108,7 +103,7 @@ public:
   /// Fill records for a freshly built `list`: the stored state where the pair had one, else empty.
   /// Images of a multi-image pair are matched by their order (a restored list).
   void scatter(const particles& p, const verlet_list& list, std::vector<Record>& records) const {
-    scatter_impl(p, list, records, [](std::size_t, std::size_t, std::size_t) { return vec3{}; }, false, 0.0);
+    scatter_impl(p, list, records, no_branch, false, 0.0);
   }
   /// The same after a rebuild: images of a multi-image pair are matched by their branch vectors.
   template <class Boundary>
@@ -116,12 +111,7 @@ public:
     // Two images of one partner are a box length apart: half the shortest one tells them apart.
     const vec3 L = box.length();
     const double tol = 0.5 * std::min({L.x, L.y, L.z});
-    scatter_impl(
-        p, list, records,
-        [&](std::size_t i, std::size_t j, std::size_t k) {
-          return p.position[i] - (p.position[j] + box.image_shift(list.image[k]));
-        },
-        !branch_.empty(), tol * tol);
+    scatter_impl(p, list, records, branch_vector(p, box, list), !branch_.empty(), tol * tol);
   }
 
   const Record* find(std::uint32_t a, std::uint32_t b) const noexcept {
@@ -136,6 +126,16 @@ private:
     const std::uint32_t j = list.partner[k];
     return (k > list.offsets[i] && list.partner[k - 1] == j) || (k + 1 < list.offsets[i + 1] && list.partner[k + 1] == j);
   }
+
+  /// The branch vector r_i − (r_j + image shift) of list entry k = (i, j), as the force loop forms it.
+  template <class Boundary>
+  static auto branch_vector(const particles& p, const Boundary& box, const verlet_list& list) {
+    return [&p, &box, &list](std::size_t i, std::size_t j, std::size_t k) {
+      return p.position[i] - (p.position[j] + box.image_shift(list.image[k]));
+    };
+  }
+  /// No branch vectors (a table gathered or scattered without a box).
+  static vec3 no_branch(std::size_t, std::size_t, std::size_t) noexcept { return {}; }
 
   template <class Branch>
   void gather_impl(const particles& p, const verlet_list& list, const std::vector<Record>& records, Branch&& branch,
