@@ -295,8 +295,9 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
 }
 
 /// The batched loop at the native lane width of the translation unit, or (a baseline x86-64
-/// build) its copy compiled for AVX2 with 4 lanes: the entry points of detail/isa.hpp's choice. Separate functions with the loop's own parameters, so that inside each the loop's
-/// state lives in registers (through a closure of references it was measured 3–5 % slower).
+/// build) its copy compiled for AVX2 with 4 lanes: the entry points of detail/isa.hpp's choice.
+/// Separate functions with the loop's own parameters, so that inside each the loop's state lives
+/// in registers (through a closure of references it was measured 3–5 % slower).
 template <bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
 double batched_pairs_native(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
                             std::vector<contact_sample>* samples, const typename Law::params& prm,

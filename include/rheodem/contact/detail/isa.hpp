@@ -5,9 +5,9 @@
 // 2 lanes). Such a build carries one copy of the batched loop, compiled under
 // [[gnu::target("avx2")]] with 4 lanes (contact/detail/batched_pairs.hpp: batched_pairs_avx2),
 // which batched_kernel() picks once where the CPU has AVX2; on a CPU without it the loop takes the
-// scalar body (contact/force_loop.hpp), not a 2-lane SSE2 copy: every CPU since 2013-15 has AVX2,
-// and each copy of the batched loop costs every user TU about a tenth of its compile time
-// (docs/performance.md, Compile time). target("avx2") does not enable FMA, so the AVX2 copy
+// scalar body (contact/force_loop.hpp), not a 2-lane SSE2 copy: desktop and server x86-64 CPUs
+// have AVX2 since 2013–15 (some Pentium, Celeron and Atom parts only since about 2020), and each
+// copy of the batched loop is code that every user TU compiles (docs/performance.md, Compile time). target("avx2") does not enable FMA, so the AVX2 copy
 // computes the scalar body's bits. A build for the CPU it runs on (-march=native), or one with
 // -DRHEODEM_NO_DISPATCH (an old CPU: its 2 SSE2 lanes, no AVX2 copy), has the batched loop at its
 // native width only. The lane types themselves (their width, the one intrinsic they need, a
