@@ -70,12 +70,12 @@ struct hertz_mindlin_params {
     return le / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
   }
 
-  template <class F> void for_each_field(F&& f) {
-    f("E_star", E_star); f("G_star", G_star); f("restitution", restitution); f("mu", mu);
-    f("reference_speed", reference_speed);
-  }
-  template <class F> void for_each_field(F&& f) const {
-    const_cast<hertz_mindlin_params&>(*this).for_each_field([&](const char* name, double& v) { f(name, std::as_const(v)); });
+  template <class F> void for_each_field(F&& f) { list_fields(*this, f); }
+  template <class F> void for_each_field(F&& f) const { list_fields(*this, f); }
+  /// (one list for both: the fields are const where the params are; core/fields.hpp)
+  template <class Self, class F> static void list_fields(Self& s, F& f) {
+    f("E_star", s.E_star); f("G_star", s.G_star); f("restitution", s.restitution); f("mu", s.mu);
+    f("reference_speed", s.reference_speed);
   }
   void validate(const char* who = "contact") const {
     const std::string w = std::string(who) + " ";

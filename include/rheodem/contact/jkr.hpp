@@ -40,12 +40,12 @@ struct jkr_params {
   double mu = 0;           // friction coefficient
   double reference_speed = 1;  // impact speed at which the (elastic, non-adhesive) t_c is quoted
 
-  template <class F> void for_each_field(F&& f) {
-    f("E_star", E_star); f("w", w); f("gamma_n", gamma_n); f("kt", kt); f("gamma_t", gamma_t); f("mu", mu);
-    f("reference_speed", reference_speed);
-  }
-  template <class F> void for_each_field(F&& f) const {
-    const_cast<jkr_params&>(*this).for_each_field([&](const char* name, double& v) { f(name, std::as_const(v)); });
+  template <class F> void for_each_field(F&& f) { list_fields(*this, f); }
+  template <class F> void for_each_field(F&& f) const { list_fields(*this, f); }
+  /// (one list for both: the fields are const where the params are; core/fields.hpp)
+  template <class Self, class F> static void list_fields(Self& s, F& f) {
+    f("E_star", s.E_star); f("w", s.w); f("gamma_n", s.gamma_n); f("kt", s.kt); f("gamma_t", s.gamma_t);
+    f("mu", s.mu); f("reference_speed", s.reference_speed);
   }
   void validate(const char* who = "contact") const {
     const std::string s = std::string(who) + " ";

@@ -29,12 +29,12 @@ struct rolling_params : BaseParams {
   double gamma_roll = 0;  // rolling damping coefficient (force·time/length)
   double mu_roll = 0;     // rolling friction coefficient (dimensionless: |F_r| ≤ μ_r |F_n|)
 
-  template <class F> void for_each_field(F&& f) {
-    BaseParams::for_each_field(f);
-    f("k_roll", k_roll); f("gamma_roll", gamma_roll); f("mu_roll", mu_roll);
-  }
-  template <class F> void for_each_field(F&& f) const {
-    const_cast<rolling_params&>(*this).for_each_field([&](const char* name, double& v) { f(name, std::as_const(v)); });
+  template <class F> void for_each_field(F&& f) { list_fields(*this, f); }
+  template <class F> void for_each_field(F&& f) const { list_fields(*this, f); }
+  /// (one list for both: the fields are const where the params are; core/fields.hpp)
+  template <class Self, class F> static void list_fields(Self& s, F& f) {
+    s.BaseParams::for_each_field(f);
+    f("k_roll", s.k_roll); f("gamma_roll", s.gamma_roll); f("mu_roll", s.mu_roll);
   }
   void validate(const char* who = "contact") const {
     BaseParams::validate(who);

@@ -129,12 +129,12 @@ struct spring_dashpot_params {
   double reference_speed = 1;
 
   /// Every parameter with its name, in a fixed order (checkpoints, parameter files, bindings).
-  template <class F> void for_each_field(F&& f) {
-    f("kn", kn); f("kt", kt); f("gamma_n", gamma_n); f("gamma_t", gamma_t); f("mu", mu);
-    f("reference_speed", reference_speed);
-  }
-  template <class F> void for_each_field(F&& f) const {
-    const_cast<spring_dashpot_params&>(*this).for_each_field([&](const char* name, double& v) { f(name, std::as_const(v)); });
+  template <class F> void for_each_field(F&& f) { list_fields(*this, f); }
+  template <class F> void for_each_field(F&& f) const { list_fields(*this, f); }
+  /// (one list for both: the fields are const where the params are; core/fields.hpp)
+  template <class Self, class F> static void list_fields(Self& s, F& f) {
+    f("kn", s.kn); f("kt", s.kt); f("gamma_n", s.gamma_n); f("gamma_t", s.gamma_t); f("mu", s.mu);
+    f("reference_speed", s.reference_speed);
   }
 
   /// Throws domain_error naming `who` (e.g. "wall 2") and the parameter.

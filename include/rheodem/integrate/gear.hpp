@@ -100,14 +100,13 @@ public:
     detail::permute_array(step_v_, order);
     detail::permute_array(step_w_, order);
   }
-  template <class F> void for_each_array(F&& f) {
-    f(r2_); f(r3_); f(r4_); f(w1_); f(w2_); f(w3_);
-  }
-  template <class F> void for_each_array(F&& f) const {
-    f(r2_); f(r3_); f(r4_); f(w1_); f(w2_); f(w3_);
-  }
+  template <class F> void for_each_array(F&& f) { list(*this, f); }
+  template <class F> void for_each_array(F&& f) const { list(*this, f); }
 
 private:
+  template <class Self, class F> static void list(Self& s, F& f) {
+    f(s.r2_); f(s.r3_); f(s.r4_); f(s.w1_); f(s.w2_); f(s.w3_);
+  }
   /// Gear works on lab positions: a streaming field with L² ≠ 0 adds L² (x − x_c) to F/m.
   template <class Flow>
   static constexpr bool has_lab_acceleration = requires(const Flow& f, const vec3& x) { f.lab_acceleration(x); };
