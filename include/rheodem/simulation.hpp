@@ -28,6 +28,7 @@
 #include "rheodem/core/features.hpp"
 #include "rheodem/core/message.hpp"
 #include "rheodem/core/particles.hpp"
+#include "rheodem/core/step_timers.hpp"
 #include "rheodem/integrate/integrator.hpp"
 #include "rheodem/integrate/velocity_verlet.hpp"
 #include "rheodem/neighbor/pair_history.hpp"
@@ -79,6 +80,8 @@ public:
   std::array<vec3, n_walls> wall_force{};         // force of the particles on each wall, last step
   [[no_unique_address]] detail::gravity_field<Features::gravity> gravity;
   [[no_unique_address]] detail::damping_coefficient<Features::external_damping> damping;
+  // Seconds per pass of advance() (features<{.timing = true}>; an empty member otherwise).
+  [[no_unique_address]] detail::maybe_step_timers<Features::timing> timers;
   Integrator integrator{};
   neighbor::verlet_list nlist;
   std::vector<record> records;                                  // parallel to nlist
@@ -132,16 +135,37 @@ public:
   template <bool Sample = false>
   void advance() {
     if (!initialized_) initialize();
+    [[maybe_unused]] double t0 = 0;
+    // With the timing feature, the seconds since the last lap go to one of sim.timers' passes.
+    [[maybe_unused]] auto lap = [&](double step_timers::*pass) {
+      if constexpr (decltype(timers)::enabled) {
+        const double t1 = detail::monotonic_seconds();
+        timers.*pass += t1 - t0;
+        t0 = t1;
+      }
+    };
+    if constexpr (decltype(timers)::enabled) t0 = detail::monotonic_seconds();
     integrator.pre_force(parts, box, dt);
     box.advance(dt);
     for (auto& w : walls) w.advance(dt);
     time += dt;
     ++step;  // before the forces: a guard firing inside compute_forces names the step it is in
-    if (nlist.needs_rebuild(parts, box, time)) rebuild();
+    lap(&step_timers::integrate);
+    const bool stale = nlist.needs_rebuild(parts, box, time);
+    lap(&step_timers::rebuild_check);
+    if (stale) {
+      rebuild();
+      lap(&step_timers::neighbour);
+      if constexpr (decltype(timers)::enabled) ++timers.rebuilds;
+    }
     evaluate<Sample, true>(parts.force.data(), parts.torque.data(), wall_force, true);
+    lap(&step_timers::force);
     integrator.post_force(parts, box, dt);
+    lap(&step_timers::integrate);
     check_step();
     if (guard_every > 0 && step % static_cast<std::uint64_t>(guard_every) == 0) check_finite();
+    lap(&step_timers::guard);
+    if constexpr (decltype(timers)::enabled) ++timers.steps;
   }
 
   /// The cheap per-step blow-up guard: one pass over positions and velocities. A non-finite sum
