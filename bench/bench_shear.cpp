@@ -9,6 +9,7 @@
 // Timing covers the stepping loop only (packing, initialize() and file output excluded), as
 // LAMMPS' "Loop time" does.
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <new>
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <iomanip>
 #include <string>
+#include <vector>
 
 #include "bench_common.hpp"
 #include "cli.hpp"
@@ -51,38 +53,50 @@ struct options {
 /// LAMMPS data file, atom_style sphere: id type diameter density x y z, then velocities
 /// (lab frame, streaming profile γ̇ (y − y_lo) so that LAMMPS' temp/deform, which takes the
 /// bottom of the box as the zero of the streaming velocity, sees our peculiar velocities).
+//
+/// Written where the timed loop starts (after --warmup), so that both codes time the same state:
+/// positions wrapped into the box (the Lees–Edwards x-shift applied to those that crossed y, so
+/// that LAMMPS' read_data remaps only along x, which changes no velocity) and the offset as the
+/// triclinic tilt xy, folded into [−L_x/2, L_x/2) as LAMMPS requires (the same image lattice).
+/// The contact history is not carried (LAMMPS starts its tangential springs at zero).
 template <class Sys>
 void write_lammps_data(const Sys& s, const std::string& path) {
   std::ofstream f(path);
   if (!f) throw io_error("cannot write " + path);
   const vec3 lo = s.box.lo, hi = s.box.hi;
+  const double Lx = hi.x - lo.x;
+  const double xy = s.box.offset - Lx * std::floor(s.box.offset / Lx + 0.5);
+  std::vector<vec3> x = s.parts.position, v = s.parts.velocity;
+  for (std::size_t i = 0; i < x.size(); ++i) s.box.wrap(x[i], v[i]);
   f << std::setprecision(17);
   f << "rheodem homogeneous shear, " << s.parts.size() << " particles\n\n"
     << s.parts.size() << " atoms\n1 atom types\n\n"
     << lo.x << ' ' << hi.x << " xlo xhi\n" << lo.y << ' ' << hi.y << " ylo yhi\n"
-    << lo.z << ' ' << hi.z << " zlo zhi\n0 0 0 xy xz yz\n\nAtoms # sphere\n\n";
+    << lo.z << ' ' << hi.z << " zlo zhi\n" << xy << " 0 0 xy xz yz\n\nAtoms # sphere\n\n";
   for (std::size_t i = 0; i < s.parts.size(); ++i) {
     const double a = s.parts.radius[i];
     const double rho = s.parts.mass[i] / (4.0 / 3.0 * std::numbers::pi * a * a * a);
-    const vec3 x = s.parts.position[i];
-    f << s.parts.id[i] + 1 << " 1 " << 2 * a << ' ' << rho << ' ' << x.x << ' ' << x.y << ' ' << x.z << " 0 0 0\n";
+    f << s.parts.id[i] + 1 << " 1 " << 2 * a << ' ' << rho << ' ' << x[i].x << ' ' << x[i].y << ' ' << x[i].z << " 0 0 0\n";
   }
   f << "\nVelocities\n\n";
   for (std::size_t i = 0; i < s.parts.size(); ++i) {
-    const vec3 v = s.parts.velocity[i] + vec3{s.box.gdot * (s.parts.position[i].y - lo.y), 0, 0};
+    const vec3 lab = v[i] + vec3{s.box.gdot * (x[i].y - lo.y), 0, 0};
     const vec3 w = s.parts.omega[i];
-    f << s.parts.id[i] + 1 << ' ' << v.x << ' ' << v.y << ' ' << v.z << ' ' << w.x << ' ' << w.y << ' ' << w.z << '\n';
+    f << s.parts.id[i] + 1 << ' ' << lab.x << ' ' << lab.y << ' ' << lab.z << ' ' << w.x << ' ' << w.y << ' ' << w.z << '\n';
   }
 }
 
 template <class Law, class Integrator, bool Age>
 int run(const options& o) {
-  using sys_t = simulation<Law, boundary::lees_edwards, Integrator, features<scene_features{.track_age = Age}>>;
+  // timing on: five clock reads per step (< 0.1 % here) for the per-pass breakdown
+  using sys_t = simulation<Law, boundary::lees_edwards, Integrator, features<scene_features{.track_age = Age, .timing = true}>>;
   sys_t s;
   bench::setup_shear(s, o.scene, o.tile);
   s.initialize();
-  if (!o.lammps_data.empty()) write_lammps_data(s, o.lammps_data);
   for (long long k = 0; k < o.warmup; ++k) s.advance();
+  if (!o.lammps_data.empty()) write_lammps_data(s, o.lammps_data);
+  s.timers.clear();
+  double sampling_s = 0;  // the stress measurement of the sampling steps (LAMMPS' thermo output)
   std::ofstream stress_file;
   if (!o.stress_out.empty()) stress_file.open(o.stress_out);
   mat3 sum;
@@ -100,7 +114,9 @@ int run(const options& o) {
     } check{allocating_steps, a_before, b_before, s};
     if (o.sample_every > 0 && k % o.sample_every == 0) {
       s.template advance<true>();
+      const double ts = bench::now();
       const mat3 t = bench::mean_stress(s);
+      sampling_s += bench::now() - ts;
       if (stress_file) stress_file << s.step << ' ' << t(0, 0) << ' ' << t(1, 1) << ' ' << t(2, 2) << ' ' << t(0, 1) << '\n';
       if (k > o.discard) { sum += t; ++nsamples; }
     } else {
@@ -122,6 +138,11 @@ int run(const options& o) {
               double(bench::state_bytes(s)) / s.parts.size());
   std::printf(", \"allocations_in_loop\": %lld, \"allocating_steps_without_rebuild\": %lld", allocs, allocating_steps);
   std::printf(", \"force_kernel\": \"%s\"", contact::batched_kernel_name());
+  const auto& tm = s.timers;
+  std::printf(", \"time_breakdown_s\": {\"force\": %.6g, \"neighbour\": %.6g, \"rebuild_check\": %.6g, "
+              "\"integrate\": %.6g, \"guard\": %.6g, \"sampling\": %.6g, \"other\": %.6g}",
+              tm.force, tm.neighbour, tm.rebuild_check, tm.integrate, tm.guard, sampling_s,
+              wall - tm.total() - sampling_s);
   if (nsamples > 0) {
     sum *= 1.0 / nsamples;
     std::printf(", \"samples\": %lld, \"stress\": {\"xx\": %.8g, \"yy\": %.8g, \"zz\": %.8g, \"xy\": %.8g, \"p\": %.8g}",

@@ -2,6 +2,7 @@
 """The LAMMPS input of the homogeneous-shear scene, generated from bench_shear's JSON.
 
     python3 scripts/lammps_shear_input.py RHEODEM_JSON DATA_FILE OUT_INPUT --steps N --thermo K [--temperature]
+        [--newton on|off] [--skin S] [--every N] [--delay N] [--count-contacts]
 
 pair gran/hooke/history with rheodem's kn, kt, gamma_n, gamma_t, mu (dampflag 0: gamma_t in
 1/time, multiplying m_eff), fix nve/sphere, fix deform xy erate 1 remap v, pressure with
@@ -22,6 +23,12 @@ ap.add_argument("--temperature", action="store_true", help="add the temp/deform 
 ap.add_argument("--newton", choices=("on", "off"), default="off",
                 help="LAMMPS' newton setting for pairs (granular default off: in serial every pair across a "
                      "periodic boundary is then computed twice, once per ghost; on: once)")
+ap.add_argument("--skin", type=float, default=None, help="LAMMPS' neighbour skin (default: rheodem's, from the JSON)")
+ap.add_argument("--every", type=int, default=1, help="neigh_modify every: steps between LAMMPS' rebuild checks")
+ap.add_argument("--delay", type=int, default=0, help="neigh_modify delay: steps after a rebuild before the next check")
+ap.add_argument("--count-contacts", action="store_true",
+                help="after the run, a zero-step run that prints the touching contacts (compute contact/atom, "
+                     "summed: twice the pair count) in the thermo column c_contacts")
 a = ap.parse_args()
 r = json.load(open(a.rheodem_json))
 temperature = "c_tdef " if a.temperature else ""
@@ -35,8 +42,8 @@ comm_modify vel yes
 read_data {a.data_file}
 pair_style gran/hooke/history {r['kn']:.17g} {r['kt']:.17g} {r['gamma_n']:.17g} {r['gamma_t']:.17g} {r['mu']:.17g} 0
 pair_coeff * *
-neighbor {r['skin']:.17g} bin
-neigh_modify delay 0 every 1 check yes
+neighbor {a.skin if a.skin is not None else r['skin']:.17g} bin
+neigh_modify delay {a.delay} every {a.every} check yes
 timestep {r['dt']:.17g}
 fix integrate all nve/sphere
 fix shear all deform 1 xy erate 1.0 remap v
@@ -46,4 +53,9 @@ thermo_style custom step {temperature}c_p[1] c_p[2] c_p[3] c_p[4]
 thermo_modify norm no flush no
 thermo {a.thermo}
 run {a.steps}
-""")
+""" + ("""compute cn all contact/atom
+compute contacts all reduce sum c_cn
+thermo_style custom step c_contacts
+thermo_modify norm no
+run 0 post no
+""" if a.count_contacts else ""))
