@@ -16,3 +16,5 @@
 #include "rheodem/closure/chialvo_sundaresan.hpp"
 #include "rheodem/closure/chialvo_fit.hpp"
 #include "rheodem/closure/mu_i_fit.hpp"
+#include "rheodem/closure/order_parameter_closure.hpp"
+#include "rheodem/closure/order_parameter_closure_fit.hpp"
