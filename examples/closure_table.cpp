@@ -2,13 +2,15 @@
 // sweep every closure over shear rates at fixed ν and write a CSV.
 //
 //   closure_table --model default|rop-kt|rop-fsm|ktgf|fsm|losert|mu-i|jop-kt|chialvo --nu NU --e E --mu MU
-//                 --gdot G [--op RHO] [--pressure P] [--kstar K] [--alpha-visc A]
+//                 --gdot G [--op RHO|closure] [--pressure P] [--kstar K] [--alpha-visc A]
 //                 [--convention consistent|gdot2] [--restitution-exponent B] [--restitution-mu-ref M]
 //                 [--phi-c-slope S] [--json]
 //   closure_table --sweep GMIN:GMAX:N --csv FILE --nu NU [...]
 //
 // Reduced shear units d = m = 1 (ρ_s = 6/π). KT-based models use the PTE steady temperature, or
-// the one given with --temperature (e.g. the DEM's).
+// the one given with --temperature (e.g. the DEM's). The ROP models take the order parameter from
+// --op RHO (e.g. the DEM's), or with --op closure from the global closure ρ(ν, μ_p, k*, e)
+// (closure/order_parameter_closure.hpp) at --kstar: no DEM input.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -31,7 +33,7 @@ namespace {
 constexpr const char* default_model = "chialvo";
 const char* usage =
     "usage: closure_table --model default|rop-kt|rop-fsm|ktgf|fsm|losert|mu-i|jop-kt|chialvo --nu NU --e E --mu MU "
-    "--gdot G [--op RHO] [--temperature T] [--pressure P] [--kstar K] [--alpha-visc A] [--convention consistent|gdot2]\n"
+    "--gdot G [--op RHO|closure] [--temperature T] [--pressure P] [--kstar K] [--alpha-visc A] [--convention consistent|gdot2]\n"
     "       [--restitution-exponent B] [--restitution-mu-ref M] [--phi-c-slope S] [--json]\n"
     "       closure_table --sweep GMIN:GMAX:N --csv FILE --nu NU [--e E --mu MU --op RHO --pressure P --kstar K]\n"
     "  --model default  the closure that predicts best the DEM states no fit saw (now chialvo: needs\n"
@@ -41,6 +43,8 @@ const char* usage =
     "  --mu MU          particle friction coefficient mu_p, [0, 10] (default 0.5; used by chialvo)\n"
     "  --gdot G         shear rate, > 0 (default 1)\n"
     "  --op RHO         order parameter for rop-kt / rop-fsm, [0, 1] (default 0)\n"
+    "  --op closure     the order parameter of the global closure rho(nu, mu_p, k*, e) at --mu, --kstar, --e\n"
+    "                   (closure/order_parameter_closure.hpp; docs/validation.md section 9): no DEM input\n"
     "  --temperature T  granular temperature for ktgf / rop-kt / jop-kt, >= 0 (e.g. from DEM);\n"
     "                   default: the PTE steady state of homogeneous shear\n"
     "  --pressure P     pressure for mu-i (Jop-DEM), > 0 (required for mu-i)\n"
@@ -66,7 +70,15 @@ struct inputs {
   double kn = 0;          // for chialvo
   rc::chialvo::params chialvo;
   double temperature = NAN;  // --temperature: T supplied (e.g. from DEM) instead of the PTE's
+  bool op_closure = false;   // --op closure: state.op from op_closure::order_parameter at k* = kn/(ρ_s γ̇²)
 };
+
+/// --op closure: the order parameter of the global closure at the state's ν, μ_p, e and k*.
+void set_op_from_closure(inputs& in) {
+  if (!in.op_closure) return;
+  const double g = rc::shear_rate_magnitude(in.state.grad_u);
+  in.state.op = rc::op_closure::order_parameter(in.state.nu, in.state.mu_p, in.kn / (in.state.rho_s * g * g), in.state.e);
+}
 
 /// The state with the temperature the KT-based models use: the supplied one, else the PTE steady T.
 rc::flow_state kt_state(const inputs& in) {
@@ -106,6 +118,7 @@ void write_json(const std::string& model, const inputs& in, const result& r, boo
   if (asked_default) w.value("default", true);
   w.value("nu", in.state.nu).value("e", in.state.e).value("mu", in.state.mu_p);
   w.value("gdot", rc::shear_rate_magnitude(in.state.grad_u)).value("op", in.state.op);
+  if (in.op_closure) w.value("op_source", "closure");
   w.value("convention", in.pte.invariant == rc::pte::strain_invariant::consistent ? "consistent" : "gdot2");
   w.value("alpha_visc", in.pte.kt.alpha_visc);
   // + 0.0: a zero component is written as 0, not -0 (as the --sweep CSV does)
@@ -141,6 +154,7 @@ int run_sweep(const cli_sweep_spec& spec, inputs in, const std::string& csv) {
     const double f = spec.n > 1 ? static_cast<double>(k) / static_cast<double>(spec.n - 1) : 0.0;
     const double gd = spec.gmin * std::pow(spec.gmax / spec.gmin, f);
     in.state.grad_u = rc::simple_shear(gd);
+    set_op_from_closure(in);  // k* changes with the shear rate at fixed k_n
     out << gd;
     for (std::size_t m = 0; m < models.size(); ++m) {
       try {
@@ -175,7 +189,8 @@ int main(int argc, char** argv) {
   in.state.mu_p = cli.get_double("--mu", 0.5, 0.0, 10.0);
   const double gdot = cli.get_double("--gdot", 1.0, 0.0, 1e12, true, false);
   in.state.grad_u = rc::simple_shear(gdot);
-  in.state.op = cli.get_double("--op", 0.0, 0.0, 1.0);
+  in.op_closure = cli.get_string("--op", "") == "closure";
+  in.state.op = in.op_closure ? 0.0 : cli.get_double("--op", 0.0, 0.0, 1.0);
   in.pressure = cli.has("--pressure") ? cli.get_double("--pressure", 1.0, 0.0, 1e300, true, false) : NAN;
   in.temperature = cli.has("--temperature") ? cli.get_double("--temperature", 1.0, 0.0, 1e300) : NAN;
   const double kstar = cli.get_double("--kstar", 1e5, 0.0, 1e300, true, false);
@@ -185,6 +200,11 @@ int main(int argc, char** argv) {
   in.chialvo.restitution_exponent = cli.get_double("--restitution-exponent", in.chialvo.restitution_exponent, -10.0, 10.0);
   in.chialvo.restitution_mu_ref = cli.get_double("--restitution-mu-ref", in.chialvo.restitution_mu_ref, 0.0, 1e6, true);
   in.chialvo.phi_c_restitution_slope = cli.get_double("--phi-c-slope", in.chialvo.phi_c_restitution_slope, -1.0, 1.0);
+  try {
+    set_op_from_closure(in);
+  } catch (const rheodem::error& e) {
+    cli.fail(std::string("--op closure: ") + e.what());
+  }
   in.pte.invariant = cli.get_string("--convention", "consistent", {"consistent", "gdot2"}) == "gdot2"
                          ? rc::pte::strain_invariant::gdot_squared
                          : rc::pte::strain_invariant::consistent;
@@ -216,6 +236,7 @@ int main(int argc, char** argv) {
     } else {
       std::printf("model %s  nu %g  e %g  gdot %g\n", model.c_str(), in.state.nu, in.state.e, gdot);
       std::printf("shear_stress %.10g\npressure %.10g\n", rc::shear_stress(r.stress), rc::mean_stress(r.stress));
+      if (in.op_closure) std::printf("op %.10g (closure)\n", in.state.op);
       if (std::isfinite(r.temperature)) std::printf("temperature %.10g\n", r.temperature);
       if (in.pte.invariant == rc::pte::strain_invariant::gdot_squared)
         std::printf("note: gdot2 convention (thesis Table 4.1): production doubled relative to D:D\n");

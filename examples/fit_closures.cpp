@@ -12,6 +12,10 @@
 //     --restitution the factor's β, μ_e; --jamming-shift those and the slope of φ_c(μ_p, e),
 //     weighted by the DEM's p_err where every file has that column.
 //
+//   * --model op-closure: the eight constants of the global order-parameter closure
+//     ρ(ν, μ_p, k*, e) (closure/order_parameter_closure.hpp) on the rows at every e, by
+//     closure::op_closure::fit, weighted by op_err (and a model scatter) unless --unweighted.
+//
 //   fit_closures --csv FILE [--json]
 //   * --model mu-i: μ_s, μ_2, I0 of μ(I) and φ_c, a of φ(I) = φ_c − a I per particle friction
 //     (closure/mu_i_fit.hpp), weighted by the DEM's standard errors, from pressure-controlled shear.
@@ -20,6 +24,7 @@
 //   fit_closures --model chialvo --csv FILE[,FILE...] [--e E] [--nu-min V] [--nu-max V]
 //                [--phi-c auto|fixed|single|end-points|law] [--mu-c auto|fixed|single|end-points|law]
 //                [--exponents] [--mu-exponent] [--restitution] [--jamming-shift] [--rho-s R] [--d D] [--gdot G]
+//   fit_closures --model op-closure --csv FILE[,FILE...] [--unweighted]
 // FILE: a CSV with a header holding at least nu, mu, kstar, op and the tensor components
 // s_xx s_yy s_zz s_xy s_xz s_yz (total) and sf_xx … sf_yz (fluidlike) — the op_nu.csv of
 // scripts/reproduce.py. For chialvo: columns nu, mu, kstar, p, tau (and e, if present, is
@@ -40,6 +45,7 @@
 #include "rheodem/closure/chialvo_fit.hpp"
 #include "rheodem/closure/fit.hpp"
 #include "rheodem/closure/mu_i_fit.hpp"
+#include "rheodem/closure/order_parameter_closure_fit.hpp"
 #include "rheodem/core/error.hpp"
 #include "rheodem/io/csv.hpp"
 #include "rheodem/io/json.hpp"
@@ -185,6 +191,55 @@ int run_chialvo(const rheodem::cli::parser& args) {
   return 0;
 }
 
+/// --model op-closure: the global ρ(ν, μ_p, k*, e) closure's constants from columns nu, mu, kstar,
+/// e (0.7 where absent), op, op_err; repeated (nu, mu, kstar, e) states across the files used once.
+int run_op_closure(const rheodem::cli::parser& args) {
+  namespace oc = rheodem::closure::op_closure;
+  std::vector<oc::sample> st;
+  std::set<std::tuple<double, double, double, double>> seen;
+  const std::string list = args.get_string("--csv", "");
+  for (std::size_t a = 0; a <= list.size();) {
+    const std::size_t b = std::min(list.find(',', a), list.size());
+    const std::string path = list.substr(a, b - a);
+    a = b + 1;
+    if (path.empty()) continue;
+    const table t = read_csv(path);
+    const auto &nu = column(t, "nu"), &mu = column(t, "mu"), &ks = column(t, "kstar"), &op = column(t, "op");
+    const bool has_e = t.has("e"), has_err = t.has("op_err");
+    for (std::size_t i = 0; i < nu.size(); ++i) {
+      const double e = has_e ? t.column("e")[i] : 0.7;
+      if (!seen.insert({nu[i], mu[i], ks[i], e}).second) continue;
+      st.push_back({nu[i], mu[i], ks[i], e, op[i], has_err ? t.column("op_err")[i] : 0.0});
+    }
+  }
+  oc::fit_options opt;
+  opt.weighted = !args.has("--unweighted");
+  const oc::fit_report r = oc::fit(st, oc::params{}, opt);
+  rheodem::io::json_writer j(std::cout);
+  j.begin_object().value("model", "op-closure").value("samples", st.size());
+  j.begin_object("fit").value("iterations", r.iterations).value("weighted", r.weighted);
+  if (r.weighted) j.value("model_scatter", r.model_scatter).value("chi2_reduced_dem", r.chi2_reduced_dem);
+  j.value("rms_log_residual", r.rms_log_residual).value("rms_relative_error", r.rms_relative_error);
+  j.value("median_relative_error", r.median_relative_error).value("max_relative_error", r.max_relative_error);
+  j.begin_array("values");
+  for (const auto& v : r.values) j.begin_object().value("name", v.name).value("value", v.value).value("std_error", v.std_error).end_object();
+  j.end_array().end_object();
+  const auto& q = r.fitted;
+  j.begin_object("params")
+      .value("plateau_mu_ref", q.plateau_mu_ref).value("plateau_friction_exponent", q.plateau_friction_exponent)
+      .value("plateau_kstar_exponent", q.plateau_kstar_exponent).value("width", q.width)
+      .value("width_kstar_exponent", q.width_kstar_exponent).value("width_restitution", q.width_restitution)
+      .value("width_friction_exponent", q.width_friction_exponent).value("rise_exponent", q.rise_exponent)
+      .value("kstar_ref", q.kstar_ref).value("e_ref", q.e_ref).value("mu_ref", q.mu_ref).end_object();
+  j.begin_array("states");
+  for (const auto& s : st)
+    j.begin_object().value("nu", s.nu).value("mu", s.mu_p).value("kstar", s.kstar).value("e", s.e).value("op", s.op)
+        .value("op_err", s.op_err).value("op_default", oc::order_parameter(s.nu, s.mu_p, s.kstar, s.e))
+        .value("op_fitted", oc::order_parameter(s.nu, s.mu_p, s.kstar, s.e, q)).end_object();
+  j.end_array().end_object();
+  return 0;
+}
+
 /// --model mu-i: μ(I) and φ(I) per particle friction, from pressure-controlled shear (columns mu,
 /// I, mu_eff, phi and, where present, mu_eff_err and phi_err as weights).
 int run_mu_i(const rheodem::cli::parser& args) {
@@ -252,7 +307,7 @@ int run_mu_i(const rheodem::cli::parser& args) {
 int main(int argc, char** argv) {
   using namespace rheodem;
   cli::parser args(argc, argv,
-                   "usage: fit_closures [--model op|chialvo|mu-i] --csv FILE[,FILE...] [--json] [chialvo options]\n"
+                   "usage: fit_closures [--model op|op-closure|chialvo|mu-i] --csv FILE[,FILE...] [--json] [chialvo options]\n"
                    "--model op (default): fits (alpha, beta[, gamma]) per DEM state (Eq. 4.10-4.11), cubic\n"
                    "  alpha(rho), beta(rho), and a logistic OP(nu) per friction coefficient, from op_nu.csv.\n"
                    "--model chialvo: calibrates the Chialvo-Sun-Sundaresan 2012 closure on columns nu, mu, kstar,\n"
@@ -269,18 +324,23 @@ int main(int argc, char** argv) {
                    "                     on the rows at every e, weighted by p_err (and a model scatter) where every\n"
                    "                     file has that column\n"
                    "  --rho-s R, --d D, --gdot G   units of the CSV (default 6/pi, 1, 1: the shear scene)\n"
+                   "--model op-closure: the eight constants of the global order-parameter closure rho(nu, mu_p,\n"
+                   "  k*, e) (closure/order_parameter_closure.hpp) on columns nu, mu, kstar, op, op_err [, e] of\n"
+                   "  every file (repeated states used once), on ln rho weighted by op_err and a model scatter;\n"
+                   "  --unweighted: equal weights.\n"
                    "--model mu-i: mu(I) = mu_s + (mu_2 - mu_s) I/(I0 + I) and phi(I) = phi_c - a I per particle\n"
                    "  friction, weighted by the standard errors, on columns mu, I, mu_eff, phi [, mu_eff_err, phi_err]\n"
                    "  (pressure-controlled homogeneous shear: scripts/reproduce.py mu_i).");
   args.flag("--csv").flag("--model").flag("--e").flag("--nu-min").flag("--nu-max").flag("--phi-c").flag("--mu-c");
   args.flag("--rho-s").flag("--d").flag("--gdot").option("--json").option("--exponents").option("--mu-exponent")
-      .option("--restitution").option("--jamming-shift");
+      .option("--restitution").option("--jamming-shift").option("--unweighted");
   args.parse();
   if (!args.has("--csv")) args.fail("--csv FILE is required");
-  const std::string model = args.get_string("--model", "op", {"op", "chialvo", "mu-i"});
+  const std::string model = args.get_string("--model", "op", {"op", "op-closure", "chialvo", "mu-i"});
   try {
     if (model == "chialvo") return run_chialvo(args);
     if (model == "mu-i") return run_mu_i(args);
+    if (model == "op-closure") return run_op_closure(args);
     const table t = read_csv(args.get_string("--csv", ""));
     const auto& nu = column(t, "nu");
     const auto& mu = column(t, "mu");
