@@ -391,9 +391,15 @@ HELDOUT_MODELS = [  # (column tag, closure_table --model, DEM inputs)
     # Chialvo variants (closure_table flags): without the restitution factor, and with the
     # e-dependent jamming point fitted on the training states (chialvo_variant_args)
     ("chialvo_e_indep", "chialvo", ()), ("chialvo_phic", "chialvo", ()),
+    # the ROP models with rho from the global OP closure (closure/order_parameter_closure.hpp,
+    # constants fitted on the training states: op_closure_fit): no DEM input
+    ("rop_kt_op_closure", "rop-kt", ()), ("rop_fsm_op_closure", "rop-fsm", ()),
 ]
 # fixed closure_table arguments of a variant; chialvo_phic's are filled by chialvo_variant_args
-HELDOUT_EXTRA = {"chialvo_e_indep": ["--restitution-exponent", 0]}
+HELDOUT_EXTRA = {"chialvo_e_indep": ["--restitution-exponent", 0],
+                 "rop_kt_op_closure": ["--op", "closure"], "rop_fsm_op_closure": ["--op", "closure"]}
+# the tag whose row carries the closure's own rho prediction (column op_<tag>, quantity "op")
+OP_CLOSURE_TAG = "rop_kt_op_closure"
 CHIALVO_TRAINING = ["op_nu", "op_kstar", "models", "rop_kt", "op_e"]  # every training study, all e
 REGIME_BAND = (0.02, 0.01)  # inertial below φ_c − 0.02, quasi-static above φ_c + 0.01
 
@@ -429,6 +435,28 @@ def chialvo_variant_args(R):
             repr(q["restitution_mu_ref"]), "--phi-c-slope", repr(q["phi_c_restitution_slope"])]
 
 
+def op_closure_fit(R):
+    """The global OP closure's constants fitted by the library (fit_closures --model op-closure,
+    weighted by op_err) on the committed training CSVs only, kept as OUT/op_closure_fit.json. The
+    held-out predictions use the library's defaults, which are this fit (tests/closure pins them);
+    a warning if the refit moves rho by more than 1e-3 relative on a training state."""
+    files = [os.path.join(R.out, f + ".csv") for f in CHIALVO_TRAINING]
+    if not all(os.path.exists(f) for f in files):
+        print("[heldout] op_closure_fit left out: a training CSV is missing", file=sys.stderr)
+        return
+    p = subprocess.run([example("fit_closures", R.build), "--model", "op-closure", "--csv", ",".join(files)],
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"fit_closures --model op-closure failed: {p.stderr.strip()}")
+    fit = json.loads(p.stdout)
+    with open(os.path.join(R.out, "op_closure_fit.json"), "w") as f:
+        json.dump({k: v for k, v in fit.items() if k != "states"}, f, indent=1)
+    worst = max(abs(s["op_fitted"] / s["op_default"] - 1) for s in fit["states"])
+    if worst > 1e-3:
+        print(f"[heldout] warning: the OP closure's defaults are not the training fit (rho differs by "
+              f"{worst:.2%}): the held-out rows use the defaults", file=sys.stderr)
+
+
 def heldout_predictions(R, row, extra_of=HELDOUT_EXTRA):
     """Add tau_<tag>, p_<tag> (and T_<tag> for the kinetic-theory models) to a held-out row."""
     given = {"op": ["--op", row["op"]], "T": ["--temperature", row["T"]], "p": ["--pressure", row["p"]]}
@@ -450,6 +478,14 @@ def heldout_predictions(R, row, extra_of=HELDOUT_EXTRA):
         # μ(I) is handed the DEM pressure and Losert predicts no pressure: no p prediction to judge
         row["p_" + tag] = m["pressure"] + 0.0 if tag not in ("mu_i", "losert") else float("nan")
         row["T_" + tag] = m["temperature"] if m.get("temperature") is not None and "T" not in inputs else float("nan")
+        if tag == OP_CLOSURE_TAG:
+            row["op_" + tag] = m["op"]
+    if OP_CLOSURE_TAG in extra_of and not math.isfinite(row.get("op_" + OP_CLOSURE_TAG, float("nan"))):
+        # the ROP model gave no prediction (rho beyond the fluid inverse's 0.891): the closure's rho
+        # is still judged; KTGF ignores rho, the call only reads the closure's rho out
+        m = R.closure("--model", "ktgf", "--nu", row["nu"], "--e", row["e"], "--mu", row["mu"], "--gdot", 1,
+                      "--kstar", row["kstar"], "--op", "closure")
+        row["op_" + OP_CLOSURE_TAG] = m["op"]
 
 
 def heldout_errors(rows):
@@ -459,7 +495,7 @@ def heldout_errors(rows):
     out = []
     regimes = ["all"] + sorted({r["regime"] for r in rows})
     for tag, _, inputs in HELDOUT_MODELS:
-        for q in ("tau", "p", "mu_eff", "T"):
+        for q in ("tau", "p", "mu_eff", "T", "op"):  # "op": only the OP closure's row has a prediction
             for regime in regimes:
                 rel, sig, over = [], [], []
                 for r in rows:
@@ -509,6 +545,7 @@ def study_heldout(R, P):
     phic = chialvo_variant_args(R)
     if phic:
         extra_of["chialvo_phic"] = phic
+    op_closure_fit(R)
     rows = []
     for d, (nu, mu, ks, e), r in zip(design, pts, res):
         if not r:
