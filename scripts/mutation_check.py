@@ -51,6 +51,17 @@ MUTATIONS = {
           "    rebuild();\n    evaluate<false, true>(parts.force.data(), parts.torque.data(), wall_force, true);\n")],
         ["test_contact"],
     ),
+    # the global order-parameter closure: the ν of the free-volume factor χ, the sign of e in its width
+    "op-closure-no-nu-in-chi": (
+        "closure/order_parameter_closure.hpp",
+        [("(width(mu_p, kstar, e, p) * nu);", "(width(mu_p, kstar, e, p) * phi_c);")],
+        ["test_closure"],
+    ),
+    "op-closure-restitution-sign": (
+        "closure/order_parameter_closure.hpp",
+        [("std::exp(p.width_restitution * (p.e_ref - e))", "std::exp(p.width_restitution * (e - p.e_ref))")],
+        ["test_closure"],
+    ),
 }
 
 

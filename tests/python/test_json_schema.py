@@ -66,6 +66,7 @@ RUNS = {
                      + [["--model", "default", "--kstar", "1e6"],
                         ["--model", "ktgf", "--temperature", "0.3", "--convention", "gdot2"],
                         ["--model", "rop-kt", "--op", "0.4", "--alpha-visc", "0.6"],
+                        ["--model", "rop-kt", "--op", "closure", "--kstar", "1e6"],
                         ["--model", "chialvo", "--e", "0.9", "--phi-c-slope", "0.0167", "--restitution-exponent", "0.49",
                          "--restitution-mu-ref", "2.4"]],
     # {name}: the CSV files written by csv_inputs()
@@ -74,7 +75,9 @@ RUNS = {
                      ["--model", "chialvo", "--csv", "{chialvo},{chialvo}", "--exponents", "--mu-exponent"],
                      ["--model", "mu-i", "--csv", "{mu_i}"],
                      ["--model", "chialvo", "--csv", "{chialvo_e}", "--restitution"],
-                     ["--model", "chialvo", "--csv", "{chialvo_e}", "--jamming-shift"]],
+                     ["--model", "chialvo", "--csv", "{chialvo_e}", "--jamming-shift"],
+                     ["--model", "op-closure", "--csv", "{op_closure}"],
+                     ["--model", "op-closure", "--csv", "{op_closure}", "--unweighted"]],
 }
 TINY = {
     "binary_collision": [],
@@ -146,7 +149,11 @@ def csv_inputs(examples_dir, tmp_path):
             mi.append([mu, I, m, 0.6 - 0.3 * I + 0.001 * math.cos(k), 0.01 * m, 0.001])
     paths["mu_i"] = tmp_path / "mu_i.csv"
     paths["mu_i"].write_text("mu,I,mu_eff,phi,mu_eff_err,phi_err\n" + "".join(",".join(repr(v) for v in r) + "\n" for r in mi))
-    return {k: str(v) for k, v in paths.items()}
+    # op_closure: committed training CSVs (three k*, three e), for fit_closures --model op-closure
+    medium = DOC.parents[1] / "validation" / "medium"
+    out = {k: str(v) for k, v in paths.items()}
+    out["op_closure"] = ",".join(str(medium / f) for f in ("op_nu.csv", "op_kstar.csv", "op_e.csv"))
+    return out
 
 
 def test_every_program_has_a_table():

@@ -13,10 +13,11 @@
 // same ν. Why this form (docs/validation.md §9 has the comparison on the training data):
 //  - χ ∝ ν/(φ_c − ν) is the free-volume factor ν g₀ of a contact value g₀ ∝ (1 − ν/φ_c)⁻¹: the
 //    training states' ln ρ steepens towards φ_c as a power of (φ_c − ν), which a logistic in ν
-//    (an exponential tail; fit.hpp's per-group op_logistic) does not follow (its median error on
-//    the training states is 2–3 times larger); ρ → 0 as ν^n in the dilute limit.
+//    (an exponential tail; fit.hpp's per-group op_logistic) does not follow: a global logistic
+//    with the same plateau and width laws has twice the median error on the training states
+//    (17–19 % against 8 %); ρ → 0 as ν^n in the dilute limit.
 //  - the rise completes at φ_c (ρ = ρ_max there and above, C¹ for n > 1): a fitted shift of the
-//    end point from φ_c was 0.004 ± 0.005 and did not lower the error.
+//    end point from φ_c was 0.001 ± 0.004 and did not lower the error.
 //  - softness: s grows as k* falls (a_k > 0), a wider rise that starts earlier; stiff grains
 //    saturate higher (b > 0: 1 − ρ_max, the share of sliding or young contacts in the jammed
 //    state, shrinks as k* grows). ρ_max → 0 with μ_p (no stuck contact without friction).
