@@ -194,3 +194,20 @@ def test_closure_table_default_model_is_chialvo(examples_dir):
     c = json.loads(subprocess.run([str(exe), "--model", "chialvo", *args], check=True, capture_output=True, text=True).stdout)
     assert d.pop("default") is True
     assert d == c
+
+
+def test_closure_table_op_closure_is_rop_with_the_closures_rho(examples_dir):
+    # --op closure: the same stress as --op RHO with RHO the closure's (printed to 17 digits), and
+    # "op_source" only then; without --op the ROP models keep rho = 0
+    exe = example(examples_dir, "closure_table")
+    for model, nu in (("rop-kt", "0.55"), ("rop-fsm", "0.58")):
+        base = [str(exe), "--model", model, "--nu", nu, "--mu", "0.5", "--kstar", "3e5", "--e", "0.8", "--json"]
+        got = json.loads(subprocess.run(base + ["--op", "closure"], capture_output=True, text=True, timeout=30).stdout)
+        assert got["op_source"] == "closure" and 0 < got["op"] < 1
+        want = json.loads(subprocess.run(base + ["--op", repr(got["op"])], capture_output=True, text=True,
+                                         timeout=30).stdout)
+        assert "op_source" not in want
+        assert {k: v for k, v in got.items() if k != "op_source"} == want
+    plain = json.loads(subprocess.run([str(exe), "--model", "rop-kt", "--nu", "0.55", "--json"], capture_output=True,
+                                      text=True, timeout=30).stdout)
+    assert plain["op"] == 0 and "op_source" not in plain
