@@ -17,7 +17,7 @@
 //    with the same plateau and width laws has twice the median error on the training states
 //    (17–19 % against 8 %); ρ → 0 as ν^n in the dilute limit.
 //  - the rise completes at φ_c (ρ = ρ_max there and above, C¹ for n > 1): a fitted shift of the
-//    end point from φ_c was 0.001 ± 0.004 and did not lower the error.
+//    end point from φ_c (in a variant without the ν of χ) was 0.001 ± 0.004: dropped.
 //  - softness: s grows as k* falls (a_k > 0), a wider rise that starts earlier; stiff grains
 //    saturate higher (b > 0: 1 − ρ_max, the share of sliding or young contacts in the jammed
 //    state, shrinks as k* grows). ρ_max → 0 with μ_p (no stuck contact without friction).
