@@ -19,6 +19,9 @@ import sys
 
 
 DISCARD = 0.2  # fraction of the timed window left out of the stress means
+# the passes compared: force loop / LAMMPS Pair, rebuilds / Neigh, the rest (integrator, rebuild
+# test, guards, sampling / Comm, Modify, Output, Other)
+PASSES = ("pair forces", "neighbour rebuilds", "the rest")
 
 
 def lammps_run(d):
@@ -123,15 +126,36 @@ def main(top):
                     brk += f"; {r0['dangerous']} dangerous builds"
             reb = sorted({r["rebuilds"] for r in rs})
             touch = f"{r0['touching'] / r0['n']:.3f}" if r0["touching"] is not None else "–"
+            # CPU time is comparable for one thread only (rheodem's sums its threads, LAMMPS' is per rank)
+            cpu_rate = fmt_rate(statistics.median(cp)) if r0["threads"] == 1 else "–"
             print(f"| {name} | {fmt_rate(statistics.median(w))} ({fmt_rate(min(w))}–{fmt_rate(max(w))}) | "
-                  f"{fmt_rate(statistics.median(cp))} | {'/'.join(map(str, reb))} | {r0['listed'] / r0['n']:.3f} | "
+                  f"{cpu_rate} | {'/'.join(map(str, reb))} | {r0['listed'] / r0['n']:.3f} | "
                   f"{touch} | {brk} |")
+        # per pass, in ns per particle-step (the repetition with the median rate): what each costs
+        print()
+        print("| configuration | ns per particle-step: " + " / ".join(("loop",) + PASSES) + " | per rebuild, in steps |")
+        print("|---|---|---|")
+        for c in cfgs:
+            rs = sorted(runs[c].values(), key=lambda r: r["wall"])
+            r = rs[len(rs) // 2]
+            ns = 1e9 * r["wall"] / (r["n"] * r["steps"])
+            b = r["breakdown"]
+            if c.startswith("r"):
+                parts = [b["force"], b["neighbour"], b["rebuild_check"] + b["integrate"] + b["guard"] + b["sampling"]]
+                neigh = b["neighbour"]
+            else:
+                parts = [b.get("Pair", 0), b.get("Neigh", 0), 100 - b.get("Pair", 0) - b.get("Neigh", 0)]
+                neigh = b.get("Neigh", 0)
+            per_rebuild = neigh / 100 * r["steps"] / r["rebuilds"] if r["rebuilds"] else float("nan")
+            print(f"| {c} | {ns:.0f} / " + " / ".join(f"{ns * x / 100:.0f}" for x in parts) + f" | {per_rebuild:.1f} |")
         rcfg = [c for c in cfgs if c.startswith("r")]
         lcfg = [c for c in cfgs if c.startswith("L")]
         best_r = max(rcfg, key=lambda c: statistics.median(rate[c][0]))
         best_l = max(lcfg, key=lambda c: statistics.median(rate[c][0]))
         print()
-        print("| ratio | of the wall-clock medians | per repetition, min–max | of the CPU-time medians |")
+        # The machine's speed drifts over minutes (a shared VM): repetition k of two configurations
+        # ran close together, so the per-repetition ratios are the fairer statistic.
+        print("| ratio | of the wall-clock medians | per repetition: median (min–max) | of the CPU-time medians |")
         print("|---|---|---|---|")
         pairs = [(best_r, best_l, "rheodem at its best skin / LAMMPS at its best setting")]
         if "r0.3" in rcfg:
@@ -142,8 +166,9 @@ def main(top):
             wa, ca = rate[a]
             wb, cb = rate[b]
             per = [x / y for x, y in zip(wa, wb)]
-            print(f"| {what} ({a} / {b}) | **{statistics.median(wa) / statistics.median(wb):.2f}** | "
-                  f"{min(per):.2f}–{max(per):.2f} | {statistics.median(ca) / statistics.median(cb):.2f} |")
+            cpu_ratio = f"{statistics.median(ca) / statistics.median(cb):.2f}" if any_run["threads"] == 1 else "–"
+            print(f"| {what} ({a} / {b}) | {statistics.median(wa) / statistics.median(wb):.2f} | "
+                  f"**{statistics.median(per):.2f}** ({min(per):.2f}–{max(per):.2f}) | {cpu_ratio} |")
         print()
         # the stresses of one repetition (every repetition of a configuration is the same trajectory)
         ref_l = "Lon0.3" if "Lon0.3" in lcfg else best_l
