@@ -53,7 +53,7 @@ struct options {
 /// LAMMPS data file, atom_style sphere: id type diameter density x y z, then velocities
 /// (lab frame, streaming profile γ̇ (y − y_lo) so that LAMMPS' temp/deform, which takes the
 /// bottom of the box as the zero of the streaming velocity, sees our peculiar velocities).
-//
+///
 /// Written where the timed loop starts (after --warmup), so that both codes time the same state:
 /// positions wrapped into the box (the Lees–Edwards x-shift applied to those that crossed y, so
 /// that LAMMPS' read_data remaps only along x, which changes no velocity) and the offset as the
