@@ -97,6 +97,18 @@ void write_errors(rheodem::io::json_writer& j, const char* key, const chialvo::m
   j.value("tau_rms_relative", e.tau_rms).value("tau_max_relative", e.tau_max).end_object();
 }
 
+/// The files of --csv A,B,...: the list split at commas, empty entries skipped.
+std::vector<std::string> csv_paths(const rheodem::cli::parser& args) {
+  const std::string list = args.get_string("--csv", "");
+  std::vector<std::string> out;
+  for (std::size_t a = 0; a <= list.size();) {
+    const std::size_t b = std::min(list.find(',', a), list.size());
+    if (b > a) out.push_back(list.substr(a, b - a));
+    a = b + 1;
+  }
+  return out;
+}
+
 int run_chialvo(const rheodem::cli::parser& args) {
   const double e_sel = args.get_double("--e", 0.7, 0.0, 1.0, true, false);
   const double nu_min = args.get_double("--nu-min", 0.0, 0.0, 1.0), nu_max = args.get_double("--nu-max", 1.0, 0.0, 1.0);
@@ -107,12 +119,7 @@ int run_chialvo(const rheodem::cli::parser& args) {
   std::vector<dem_state> st, all_e;
   std::set<std::tuple<double, double, double, double>> seen;
   bool have_p_err = true;  // every file has p_err: --jamming-shift is weighted by it
-  std::string list = args.get_string("--csv", "");
-  for (std::size_t a = 0; a <= list.size();) {
-    const std::size_t b = std::min(list.find(',', a), list.size());
-    const std::string path = list.substr(a, b - a);
-    a = b + 1;
-    if (path.empty()) continue;
+  for (const std::string& path : csv_paths(args)) {
     const table t = read_csv(path);
     const auto &nu = column(t, "nu"), &mu = column(t, "mu"), &ks = column(t, "kstar");
     const auto &p = column(t, "p"), &tau = column(t, "tau");
@@ -197,12 +204,7 @@ int run_op_closure(const rheodem::cli::parser& args) {
   namespace oc = rheodem::closure::op_closure;
   std::vector<oc::sample> st;
   std::set<std::tuple<double, double, double, double>> seen;
-  const std::string list = args.get_string("--csv", "");
-  for (std::size_t a = 0; a <= list.size();) {
-    const std::size_t b = std::min(list.find(',', a), list.size());
-    const std::string path = list.substr(a, b - a);
-    a = b + 1;
-    if (path.empty()) continue;
+  for (const std::string& path : csv_paths(args)) {
     const table t = read_csv(path);
     const auto &nu = column(t, "nu"), &mu = column(t, "mu"), &ks = column(t, "kstar"), &op = column(t, "op");
     const bool has_e = t.has("e"), has_err = t.has("op_err");

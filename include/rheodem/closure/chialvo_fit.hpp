@@ -106,10 +106,7 @@ struct friction_fit_options {
   double tolerance = 1e-13;
 };
 
-struct fitted_value {
-  std::string name;
-  double value = 0, std_error = 0;
-};
+using rheodem::closure::fit::fitted_value;
 
 struct fit_report {
   params fitted;                       ///< the start parameters with the fitted ones replaced

@@ -19,6 +19,13 @@
 
 namespace rheodem::closure::fit {
 
+/// A fitted constant with its standard error, as the calibrations report them (chialvo_fit.hpp,
+/// order_parameter_closure_fit.hpp).
+struct fitted_value {
+  std::string name;
+  double value = 0, std_error = 0;
+};
+
 struct lm_options {
   int max_iterations = 500;
   double tolerance = 1e-12;                 ///< stop when |step|_∞ ≤ tolerance (1 + |x|_∞)

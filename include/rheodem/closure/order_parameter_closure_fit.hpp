@@ -45,10 +45,7 @@ struct fit_options {
   double tolerance = 1e-13;
 };
 
-struct fitted_value {
-  std::string name;
-  double value = 0, std_error = 0;
-};
+using rheodem::closure::fit::fitted_value;
 
 struct fit_report {
   params fitted;                     ///< the start parameters with the eight constants replaced
