@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "rheodem/closure/chialvo_fit.hpp"
+#include "training_csv.hpp"
 #include "rheodem/core/rng.hpp"
 
 namespace {
@@ -218,33 +219,18 @@ namespace {
 /// The training states of validation/medium: at e = 0.7 (the main calibration), or at every e
 /// with op_e.csv too (the restitution factor's), each sample carrying its e.
 std::vector<sample> committed_dem_samples(bool every_e = false) {
-  const std::filesystem::path dir = std::filesystem::path(__FILE__).parent_path() / ".." / ".." / "validation" / "medium";
   std::vector<sample> out;
   std::set<std::tuple<double, double, double, double>> seen;
   std::vector<const char*> files{"op_nu.csv", "op_kstar.csv", "models.csv", "rop_kt.csv"};
   if (every_e) files.push_back("op_e.csv");
-  for (const char* f : files) {
-    std::ifstream in(dir / f);
-    REQUIRE_MESSAGE(in.good(), "cannot open ", (dir / f).string());
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> names;
-    {
-      std::istringstream is(line);
-      for (std::string c; std::getline(is, c, ',');) names.push_back(c);
-    }
-    while (std::getline(in, line)) {
-      std::istringstream is(line);
-      std::map<std::string, double> row;
-      std::size_t k = 0;
-      for (std::string c; std::getline(is, c, ',') && k < names.size(); ++k) row[names[k]] = std::stod(c);
+  for (const char* f : files)
+    for (const auto& row : rheodem::testing::training_csv_rows(f)) {
       const double e = row.at("e");
       if (!every_e && std::abs(e - 0.7) > 1e-12) continue;
       if (!seen.insert({row.at("nu"), row.at("mu"), row.at("kstar"), e}).second) continue;
       out.push_back(dem_sample(row.at("nu"), row.at("mu"), row.at("kstar"), row.at("p"), row.at("tau"),
                                6.0 / std::numbers::pi, 1.0, 1.0, every_e ? e : 0.0));
     }
-  }
   return out;
 }
 

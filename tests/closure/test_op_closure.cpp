@@ -15,6 +15,7 @@
 
 #include "printed.hpp"
 #include "rheodem/closure/order_parameter_closure_fit.hpp"
+#include "training_csv.hpp"
 #include "rheodem/core/rng.hpp"
 
 namespace {
@@ -66,28 +67,13 @@ std::map<std::string, double> values_of(params p) {
 
 // Every distinct (ν, μ_p, k*, e) state of the committed training CSVs (never heldout.csv).
 std::vector<sample> committed_training_states() {
-  const std::filesystem::path dir = std::filesystem::path(__FILE__).parent_path() / ".." / ".." / "validation" / "medium";
   std::vector<sample> out;
   std::set<std::tuple<double, double, double, double>> seen;
-  for (const char* f : {"op_nu.csv", "op_kstar.csv", "op_e.csv", "models.csv", "rop_kt.csv"}) {
-    std::ifstream in(dir / f);
-    REQUIRE_MESSAGE(in.good(), "cannot open ", (dir / f).string());
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> names;
-    {
-      std::istringstream is(line);
-      for (std::string c; std::getline(is, c, ',');) names.push_back(c);
-    }
-    while (std::getline(in, line)) {
-      std::istringstream is(line);
-      std::map<std::string, double> row;
-      std::size_t k = 0;
-      for (std::string c; std::getline(is, c, ',') && k < names.size(); ++k) row[names[k]] = std::stod(c);
+  for (const char* f : {"op_nu.csv", "op_kstar.csv", "op_e.csv", "models.csv", "rop_kt.csv"})
+    for (const auto& row : rheodem::testing::training_csv_rows(f)) {
       if (!seen.insert({row.at("nu"), row.at("mu"), row.at("kstar"), row.at("e")}).second) continue;
       out.push_back({row.at("nu"), row.at("mu"), row.at("kstar"), row.at("e"), row.at("op"), row.at("op_err")});
     }
-  }
   return out;
 }
 
