@@ -70,6 +70,25 @@ public:
         throw configuration_error(
             "a box with sliding (Lees-Edwards) images must be at least 2 neighbour cutoffs long along x: "
             "the second image of a partner along the sliding rows is not searched");
+    // The minimum image by a multiplication with 1/L instead of a division (for_each_neighbour),
+    // where that provably lists the same pairs with the same images. q = r/L and r·(1/L) differ by
+    // a few ulps (|q| < 2.5: under 1e-15), so their rounded images differ only at a tie, q within
+    // 1e-15 of a half-integer: then |r_a| is within ~1e-15 (|x| + L)/L relative of L/2 for either
+    // image. Along a periodic axis that is not narrow, L ≥ 2 cutoffs: such a pair is never listed,
+    // provided L/2 exceeds every cutoff by more than the rounding. So the reciprocal is used only
+    // where each periodic, non-narrow axis has L ≥ 2 cutoffs (1 + 1e-6) and coordinates (and the
+    // tilt) below 1e6 L; otherwise (a box exactly two cutoffs long, say) the division stays.
+    // Narrow boxes list several images through narrow_images(), which divides as before.
+    const vec3 L = b.length();
+    double coord = 0;
+    if constexpr (Boundary::tilted_images) coord = std::abs(b.tilt_xy());
+    reciprocal_ = !any_narrow_;
+    for (int a = 0; a < 3; ++a) {
+      inv_length_[a] = 1.0 / L[a];
+      if (!Boundary::periodic[a]) continue;
+      const double x = std::max({std::abs(b.lo[a]), std::abs(b.hi[a]), coord});
+      reciprocal_ = reciprocal_ && L[a] >= 2 * rc * (1 + 1e-6) && x <= 1e6 * L[a];
+    }
     grid.bin(p.position);
   }
 
@@ -164,10 +183,23 @@ public:
     return 2 * std::sqrt(dmax2) + b.pair_deformation(cutoff_) > skin;
   }
 
-  /// Visit every j > i within a_i + a_j + skin of i (any image), with the image of j.
+  /// Visit every j > i within a_i + a_j + skin of i (any image), with the image of j (after bin()
+  /// or build() with the same box).
   template <class Boundary, class F>
   void for_each_neighbour(const particles& p, const Boundary& b, std::size_t i, F&& f) const {
+    if (reciprocal_)
+      neighbours<true>(p, b, i, f);
+    else
+      neighbours<false>(p, b, i, f);
+  }
+
+private:
+  /// for_each_neighbour; Reciprocal: the minimum image by the reciprocal 1/L (see bin()).
+  template <bool Reciprocal, class Boundary, class F>
+  void neighbours(const particles& p, const Boundary& b, std::size_t i, F& f) const {
     const vec3 L = b.length();
+    // r_a / L_a, or r_a · (1/L_a) where that gives the same image
+    const auto quotient = [&](double r, int a) { return Reciprocal ? r * inv_length_[a] : r / L[a]; };
     const vec3 xi = p.position[i];
     const double ai = p.radius[i];
     const int ci[3] = {grid.index_along(0, xi.x), grid.index_along(1, xi.y), grid.index_along(2, xi.z)};
@@ -208,10 +240,10 @@ public:
             // Minimum image, the y-row's tilt included.
             pair_image s{};
             vec3 r = xi - p.position[j];
-            if (Boundary::periodic[2]) { s.sz = nearest_image(r.z / L.z); }
-            if (Boundary::periodic[1]) { s.sy = nearest_image(r.y / L.y); }
+            if (Boundary::periodic[2]) { s.sz = nearest_image(quotient(r.z, 2)); }
+            if (Boundary::periodic[1]) { s.sy = nearest_image(quotient(r.y, 1)); }
             if constexpr (Boundary::tilted_images) r.x -= s.sy * b.tilt_xy();
-            if (Boundary::periodic[0]) { s.sx = nearest_image(r.x / L.x); }
+            if (Boundary::periodic[0]) { s.sx = nearest_image(quotient(r.x, 0)); }
             r = xi - (p.position[j] + b.image_shift(s));
             if (norm2(r) < rc * rc) f(j, s);
           }
@@ -220,7 +252,6 @@ public:
     }
   }
 
-private:
   /// Every image of x_j within rc of x_i: the minimum image and, along the narrow axes, its
   /// neighbours ±1 (a box at least one cutoff wide needs no more), in a fixed order.
   template <class Boundary, class F>
@@ -284,6 +315,8 @@ private:
   std::vector<vec3> x_build_;
   std::array<bool, 3> narrow_{};  // periodic axes narrower than 2 cutoffs (several images listed)
   bool any_narrow_ = false;
+  vec3 inv_length_{};        // 1 / L per axis, at the last bin()
+  bool reciprocal_ = false;  // the minimum image may use inv_length_ (bin())
   double time_build_ = 0;
   double cutoff_ = 0;
 };
