@@ -228,7 +228,7 @@ public:
   /// Rebuild the neighbour list now: wrap positions, sort spatially, carry the history across.
   void rebuild() {
     nlist.reach = law_reach();
-    neighbor::pair_history_table<record> table;
+    auto& table = history_scratch_;  // a member: its buffers are reused from rebuild to rebuild
     if constexpr (record::stores) table.gather(parts, box, nlist, records);
     for (std::size_t i = 0; i < parts.size(); ++i) box.wrap(parts.position[i], parts.velocity[i]);
     box.on_rebuild();
@@ -404,6 +404,7 @@ private:
   }
 
   contact::force_scratch scratch_;
+  neighbor::pair_history_table<record> history_scratch_;  // rebuild()'s carry-over table
   std::vector<vec3> probe_force_, probe_torque_;  // refresh_samples()' throw-away forces
   bool initialized_ = false;
 };

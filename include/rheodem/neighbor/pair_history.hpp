@@ -205,31 +205,49 @@ private:
   }
 
   void index() {
-    // stable: the images of a multi-image pair keep the list's order
-    std::vector<std::uint32_t> order(entries_.size());
-    for (std::uint32_t q = 0; q < order.size(); ++q) order[q] = q;
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
-      return entries_[x].id_a != entries_[y].id_a ? entries_[x].id_a < entries_[y].id_a : entries_[x].id_b < entries_[y].id_b;
-    });
-    std::vector<keyed_record<Record>> sorted;
-    sorted.reserve(entries_.size());
-    for (auto q : order) sorted.push_back(entries_[q]);
-    entries_ = std::move(sorted);
-    if (!branch_.empty()) {
-      std::vector<vec3> b;
-      b.reserve(branch_.size());
-      for (auto q : order) b.push_back(branch_[q]);
-      branch_ = std::move(b);
-    }
+    // Sorted by (id_a, id_b), stable (the images of a multi-image pair keep the list's order): a
+    // stable counting sort by id_a into the CSR start_, then a stable insertion sort by id_b within
+    // each id_a (a few entries each). The same order as a stable sort by (id_a, id_b), in O(n), in
+    // buffers kept from the last call.
+    const std::size_t m = entries_.size();
     std::uint32_t max_id = 0;
     for (const auto& e : entries_) max_id = std::max(max_id, e.id_a);
-    start_.assign(entries_.empty() ? 0 : max_id + 2, 0);
+    start_.assign(m == 0 ? 0 : max_id + 2, 0);
     for (const auto& e : entries_) ++start_[e.id_a + 1];
     for (std::size_t a = 1; a < start_.size(); ++a) start_[a] += start_[a - 1];
+    if (m == 0) return;
+    const bool with_branch = !branch_.empty();
+    next_.assign(start_.begin(), start_.end() - 1);
+    sorted_.resize(m);
+    if (with_branch) sorted_branch_.resize(m);
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::uint32_t to = next_[entries_[q].id_a]++;
+      sorted_[to] = entries_[q];
+      if (with_branch) sorted_branch_[to] = branch_[q];
+    }
+    for (std::size_t a = 0; a + 1 < start_.size(); ++a)
+      for (std::uint32_t q = start_[a] + 1; q < start_[a + 1]; ++q) {
+        if (sorted_[q - 1].id_b <= sorted_[q].id_b) continue;
+        const auto e = sorted_[q];
+        const vec3 br = with_branch ? sorted_branch_[q] : vec3{};
+        std::uint32_t t = q;
+        for (; t > start_[a] && sorted_[t - 1].id_b > e.id_b; --t) {
+          sorted_[t] = sorted_[t - 1];
+          if (with_branch) sorted_branch_[t] = sorted_branch_[t - 1];
+        }
+        sorted_[t] = e;
+        if (with_branch) sorted_branch_[t] = br;
+      }
+    entries_.swap(sorted_);
+    if (with_branch) branch_.swap(sorted_branch_);
   }
   std::vector<keyed_record<Record>> entries_;
   std::vector<vec3> branch_;  // per entry, where gathered with a box (rebuilds)
   std::vector<std::uint32_t> start_;
+  // index()'s buffers, kept so that a table reused across rebuilds allocates nothing
+  std::vector<keyed_record<Record>> sorted_;
+  std::vector<vec3> sorted_branch_;
+  std::vector<std::uint32_t> next_;
 };
 
 }  // namespace rheodem::neighbor
