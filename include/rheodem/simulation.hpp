@@ -24,6 +24,7 @@
 #include "rheodem/contact/law.hpp"
 #include "rheodem/contact/spring_dashpot.hpp"
 #include "rheodem/contact/wall_loop.hpp"
+#include "rheodem/core/domain.hpp"
 #include "rheodem/core/error.hpp"
 #include "rheodem/core/features.hpp"
 #include "rheodem/core/message.hpp"
@@ -61,16 +62,19 @@ template <> struct damping_coefficient<true> {
 }  // namespace detail
 
 template <contact::contact_law Law, boundary::boundary Boundary, integrate::integrator Integrator = integrate::velocity_verlet,
-          class Features = features<>>
+          class Features = features<>, domain Domain = single_domain>
 class simulation {
 public:
   using law_type = Law;
   using boundary_type = Boundary;
   using integrator_type = Integrator;
   using features_type = Features;
+  using domain_type = Domain;
   using record = neighbor::contact_record<typename Law::template history<double>, Features::track_age>;
   using wall_type = boundary::basic_plane_wall<typename Law::params>;
   static constexpr std::size_t n_walls = Features::walls;
+  // Wall records are per-particle arrays that do not migrate yet (parallel/slab_domain.hpp).
+  static_assert(!(Domain::distributed && n_walls > 0), "walls are not supported across MPI ranks yet");
 
   // ---- state (public: a system is a plain bundle; invariants are restored by initialize()) ----
   particles parts;
@@ -83,6 +87,9 @@ public:
   // Seconds per pass of advance() (features<{.timing = true}>; an empty member otherwise).
   [[no_unique_address]] detail::maybe_step_timers<Features::timing> timers;
   Integrator integrator{};
+  // The process layout (core/domain.hpp): empty for one process; the MPI decomposition's
+  // communicator, slab and ghost lists otherwise.
+  [[no_unique_address]] Domain domain{};
   neighbor::verlet_list nlist;
   std::vector<record> records;                                  // parallel to nlist
   std::vector<std::array<record, n_walls>> wall_records;        // per particle, per wall
@@ -151,12 +158,15 @@ public:
     time += dt;
     ++step;  // before the forces: a guard firing inside compute_forces names the step it is in
     lap(&step_timers::integrate);
-    const bool stale = nlist.needs_rebuild(parts, box, time);
+    const bool stale = domain.any(nlist.needs_rebuild(parts, box, time));
     lap(&step_timers::rebuild_check);
     if (stale) {
       rebuild();
       lap(&step_timers::neighbour);
       if constexpr (decltype(timers)::enabled) ++timers.rebuilds;
+    } else if constexpr (Domain::distributed) {
+      domain.refresh_ghosts(parts);  // the owners' drifted positions and step velocities
+      lap(&step_timers::neighbour);
     }
     evaluate<Sample, true>(parts.force.data(), parts.torque.data(), wall_force, true);
     lap(&step_timers::force);
@@ -218,7 +228,7 @@ public:
   /// laws): the neighbour list's reach.
   double law_reach() const {
     if constexpr (contact::law_detail::reaches_beyond_contact<Law>()) {
-      const double a = parts.max_radius();
+      const double a = domain.max(parts.max_radius());
       return a > 0 ? Law::range(contact, a, a) : 0.0;
     } else {
       return 0.0;
@@ -230,9 +240,14 @@ public:
     nlist.reach = law_reach();
     auto& table = history_scratch_;  // a member: its buffers are reused from rebuild to rebuild
     if constexpr (record::stores) table.gather(parts, box, nlist, records);
+    if constexpr (Domain::distributed) domain.drop_ghosts(parts);
     for (std::size_t i = 0; i < parts.size(); ++i) box.wrap(parts.position[i], parts.velocity[i]);
     box.on_rebuild();
+    // Distributed: particles that left this rank's slab go to their new owners, each with the
+    // records of its contacts (the table), then every rank appends the ghosts its pairs need.
+    if constexpr (Domain::distributed) domain.migrate(parts, box, table, integrator);
     sort_spatially();
+    if constexpr (Domain::distributed) domain.make_ghosts(parts, box, domain.max(nlist.cutoff_max(parts)));
     nlist.build(parts, box, time);
     if constexpr (record::stores) table.scatter(parts, box, nlist, records);
     samples.assign(nlist.size(), {});
@@ -306,7 +321,7 @@ private:
       }
     }
     if (!diagnostics) return;
-    max_overlap = mo;
+    max_overlap = domain.max(mo);  // every rank sees the same value, so the guard fires on all
     if (max_overlap > overlap_limit) {
       rheodem::detail::message_builder os;
       os << "overlap blow-up at step " << step << " (t = " << time << "): max delta/d = " << max_overlap
@@ -345,7 +360,7 @@ private:
     contact.validate("contact");  // a law's validate(who) need not default `who`
     for (const auto& w : walls) w.validate();
     detail::require_positive("dt", dt);
-    if (parts.size() == 0) throw configuration_error("the system has no particles");
+    if (domain.sum(static_cast<double>(parts.n_owned())) == 0) throw configuration_error("the system has no particles");
     detail::require_positive("neighbour skin", nlist.skin);
     if (!force_dt) {
       // The stiffest contact at the overlap bound, over every particle size (a pair of equal
@@ -360,6 +375,7 @@ private:
         consider(Law::max_stiffness(contact, d, overlap_limit), 0.5 * parts.mass[i]);
         for (const auto& w : walls) consider(Law::max_stiffness(w.params, d, overlap_limit), parts.mass[i]);
       }
+      omega = domain.max(omega);  // every rank decides alike (kmax: this rank's stiffest)
       if (omega * dt > stability_limit()) {
         rheodem::detail::message_builder os;
         os << "in (0, " << stability_limit() / omega << "] (the " << Integrator::name

@@ -34,7 +34,7 @@ double wall_forces(particles& p, const std::array<boundary::basic_plane_wall<typ
   const double dt_history = Commit ? dt : 0.0;
   using Flow = typename Boundary::streaming_type;
   const Flow flow = box.streaming();
-  const std::size_t n = p.size();
+  const std::size_t n = p.n_owned();  // ghosts (MPI domains) meet the walls on their own ranks
   const int nt = std::min<int>(parallel::max_threads(), static_cast<int>(std::max<std::size_t>(n / 256, 1)));
   // Per-thread partial wall forces over static blocks, summed in thread order (reproducible).
   std::array<std::array<vec3, NW>, 64> partial{};

@@ -2,11 +2,12 @@
 //
 // Each field is one contiguous array (Cabana-style named fields); a vec3 field stores its three
 // components together, as LAMMPS' x[i][3] does, because every kernel reads all three at once.
-// Indices [0, n_owned) are the particles this process integrates; [n_owned, size()) is reserved
-// for ghost copies when the storage is later split by MPI domain decomposition (today, with a
-// single domain, there are no ghosts: periodic images are handled by the neighbour list's image
-// shifts). Every particle carries a global `id` that never changes, so that contact history can be
-// keyed by ids and survive re-sorting, rebuilds and (later) migration between domains.
+// Indices [0, n_owned) are the particles this process integrates; [n_owned, size()) are ghost
+// copies of other processes' particles under MPI domain decomposition (parallel/slab_domain.hpp):
+// the neighbour list pairs them with owned particles only, the integrators never move them, and
+// the domain refreshes them every step. With a single domain there are none (periodic images are
+// the neighbour list's image shifts). Every particle carries a global `id` that never changes, so
+// that contact history is keyed by ids and survives re-sorting, rebuilds and migration.
 #pragma once
 
 #include <cstddef>
@@ -31,8 +32,10 @@ struct particles {
   std::vector<double> inv_inertia;  // 1 / (2/5 m a²), solid spheres
   std::vector<std::uint32_t> id;    // global, permanent
 
+  std::size_t ghosts = 0;            // trailing ghost copies (MPI domains); 0 in a single domain
+
   std::size_t size() const noexcept { return position.size(); }
-  std::size_t n_owned() const noexcept { return position.size(); }
+  std::size_t n_owned() const noexcept { return position.size() - ghosts; }
 
   /// Append a solid sphere of radius a and mass m; returns its local index.
   std::size_t add(const vec3& x, double a, double m, const vec3& v = {}, const vec3& w = {}) {
@@ -82,6 +85,9 @@ struct particles {
     list(*this, [&](const char*, auto& a) { f(a); });
   }
 
+  /// Largest radius held here, ghosts included (so that a neighbour grid built over owned and
+  /// ghost particles is wide enough for every pair; a distributed simulation's law reach takes
+  /// the maximum over ranks).
   double max_radius() const noexcept {
     double r = 0;
     for (double a : radius) r = a > r ? a : r;

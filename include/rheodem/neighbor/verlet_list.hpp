@@ -98,7 +98,9 @@ public:
   template <class Boundary>
   void build(const particles& p, const Boundary& b, double time) {
     bin(p, b);
-    const std::size_t n = p.size();
+    // Rows of owned particles only: a ghost (index ≥ n_owned, parallel/slab_domain.hpp) is listed
+    // as the partner j > i of an owned i, never as an i, so no pair of two ghosts is listed.
+    const std::size_t n = p.size(), n_rows = p.n_owned();
     offsets.assign(n + 1, 0);
     const int nt = std::max(1, std::min(parallel::max_threads(), static_cast<int>(n / 512)));
     if (thread_partner_.size() < std::size_t(nt)) {
@@ -109,7 +111,7 @@ public:
 #pragma omp parallel num_threads(nt)
     {
       const int t = parallel::thread_id(), T = parallel::num_threads();
-      const std::size_t i_begin = n * t / T, i_end = n * (t + 1) / T;
+      const std::size_t i_begin = n_rows * t / T, i_end = n_rows * (t + 1) / T;
       auto& P = thread_partner_[t];
       auto& I = thread_image_[t];
       P.clear();
@@ -136,7 +138,7 @@ public:
 #pragma omp parallel num_threads(nt)
     {
       const int t = parallel::thread_id(), T = parallel::num_threads();
-      const std::size_t i_begin = n * t / T;
+      const std::size_t i_begin = n_rows * t / T;
       std::copy(thread_partner_[t].begin(), thread_partner_[t].end(), partner.begin() + offsets[i_begin]);
       std::copy(thread_image_[t].begin(), thread_image_[t].end(), image.begin() + offsets[i_begin]);
     }
