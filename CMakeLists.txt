@@ -13,6 +13,7 @@ option(RHEODEM_USE_OPENMP "Parallelise the force loop, neighbour build and integ
 option(RHEODEM_SANITIZE "Build tests with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(RHEODEM_BUILD_FUZZ "Build the libFuzzer targets (clang++ only)" OFF)
 option(RHEODEM_BUILD_PYTHON "Build the Python module rheodem (pybind11) into <build>/python (docs/python.md)" OFF)
+option(RHEODEM_MPI "MPI domain decomposition (parallel/slab_domain.hpp): the rheodem::mpi target and the MPI tests; a build without it needs no MPI" OFF)
 option(RHEODEM_NATIVE "Compile the project's own targets for this machine's CPU (-march=native: wider SIMD lanes in the batched force loop; binaries are not portable)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -35,6 +36,16 @@ if(RHEODEM_USE_OPENMP)
   if(OpenMP_CXX_FOUND)
     target_link_libraries(rheodem INTERFACE OpenMP::OpenMP_CXX)
   endif()
+endif()
+
+# The MPI component: rheodem::mpi = rheodem::rheodem + MPI (find_package(rheodem COMPONENTS mpi)).
+if(RHEODEM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(rheodem_mpi INTERFACE)
+  add_library(rheodem::mpi ALIAS rheodem_mpi)
+  set_target_properties(rheodem_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(rheodem_mpi INTERFACE rheodem MPI::MPI_CXX)
+  target_compile_definitions(rheodem_mpi INTERFACE RHEODEM_MPI=1)
 endif()
 
 # Warnings for the project's own targets (not imposed on consumers).
@@ -75,6 +86,9 @@ endif()
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS rheodem EXPORT rheodemTargets)
+if(RHEODEM_MPI)
+  install(TARGETS rheodem_mpi EXPORT rheodemTargets)
+endif()
 install(EXPORT rheodemTargets NAMESPACE rheodem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rheodem)
 configure_package_config_file(cmake/rheodemConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/rheodemConfig.cmake

@@ -8,7 +8,8 @@ file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOUR
 foreach(dir ${test_dirs})
   get_filename_component(name ${dir} NAME)
   # tests/consumer is a separate downstream project (built by scripts/test.sh against the install)
-  if(IS_DIRECTORY ${dir} AND NOT name STREQUAL "consumer")
+  # tests/mpi runs under mpirun, with its own main (below)
+  if(IS_DIRECTORY ${dir} AND NOT name STREQUAL "consumer" AND NOT name STREQUAL "mpi")
     file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
     if(sources)
       add_executable(test_${name} ${sources})
@@ -22,6 +23,20 @@ foreach(dir ${test_dirs})
     endif()
   endif()
 endforeach()
+
+# The MPI tests (RHEODEM_MPI): one executable, run by mpirun on 1 to 8 ranks (8 oversubscribed on
+# two cores, small boxes). CI runs as root, which Open MPI refuses unless told it is meant.
+if(RHEODEM_MPI)
+  find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)
+  add_executable(test_mpi mpi/slab_domain_test.cpp)
+  target_link_libraries(test_mpi PRIVATE doctest::doctest rheodem::mpi rheodem_warnings)
+  target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  foreach(np 1 2 3 4 8)
+    add_test(NAME mpi_np${np} COMMAND ${MPIEXEC_PROGRAM} --oversubscribe -np ${np} $<TARGET_FILE:test_mpi>)
+    set_tests_properties(mpi_np${np} PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT
+      "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
+endif()
 
 # The CLI tests (test_reliability, test_cli) run the example programs: a missing binary fails
 # them. Without the examples, test_cli is not registered and test_reliability leaves its CLI cases

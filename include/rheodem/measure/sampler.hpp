@@ -37,7 +37,9 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 #include "rheodem/contact/for_each_contact.hpp"
@@ -149,6 +151,9 @@ public:
       }
       coord_[i] = x[opt_.axis];  // the slab coordinate (wrapped into the box with a region)
     }
+    // A ghost (MPI domains) is measured by its owner: it counts as outside, so that a contact
+    // across two ranks counts half on each.
+    for (std::size_t i = p.n_owned(); i < n; ++i) inside_[i] = 0;
 
     out.step = sim.step;
     out.time = sim.time;
@@ -210,8 +215,21 @@ public:
       }
     });
 
+    // Distributed (MPI): this rank's sums are partial; the means that pass 3 removes are global.
+    [[maybe_unused]] region_state box_all;
+    if constexpr (distributed) {
+      box_all = out.box;
+      reduce(sim.domain, &box_all, 1);
+      slab_all_ = out.slab;
+      if (!one_slab) reduce(sim.domain, slab_all_.data(), ns);
+      sim.domain.sum_in_place(inertia_.data(), inertia_.size());
+      reduce(sim.domain, spin_.data(), spin_.size());
+    }
+    const region_state& box_mean = distributed ? box_all : out.box;
+    const std::vector<region_state>& slab_mean = distributed ? slab_all_ : out.slab;
+
     // Pass 3, particles: kinetic stress with peculiar velocities, split by the enduring fraction.
-    const vec3 u_box = out.box.mean_velocity();
+    const vec3 u_box = box_mean.mean_velocity();
     const vec3 w_box = inertia_[ns] > 0 ? (1.0 / inertia_[ns]) * spin_[ns] : vec3{};
     for (std::size_t i = 0; i < n; ++i) {
       if (!inside_[i]) continue;
@@ -219,7 +237,7 @@ public:
       vec3 u{}, wm{};
       if (opt_.mean == mean_velocity::box) { u = u_box; wm = w_box; }
       else if (opt_.mean == mean_velocity::slab) {
-        u = out.slab[s].mean_velocity();
+        u = slab_mean[s].mean_velocity();
         wm = (1.0 / inertia_[s]) * spin_[s];
       }
       const vec3 v = p.velocity[i] - u, w = p.omega[i] - wm;
@@ -239,6 +257,10 @@ public:
       }
     }
 
+    if constexpr (distributed) {
+      reduce(sim.domain, &out.box, 1);
+      if (!one_slab) reduce(sim.domain, out.slab.data(), ns);
+    }
     // Sums → stresses.
     if (one_slab) out.slab[0] = out.box;
     out.box.stress *= 1.0 / out.box.volume;
@@ -246,6 +268,24 @@ public:
   }
 
 private:
+  static constexpr bool distributed = Sim::domain_type::distributed;
+
+  /// Sum n values over the ranks of domain d, in place (region_state: every field but the
+  /// volume, which is the region's on every rank; vec3: its components).
+  template <class D, class T>
+  static void reduce(const D& d, T* x, std::size_t n) {
+    static_assert(std::is_trivially_copyable_v<T> && sizeof(T) % sizeof(double) == 0);
+    std::vector<double> flat(n * sizeof(T) / sizeof(double));
+    if (!flat.empty()) std::memcpy(flat.data(), x, n * sizeof(T));
+    d.sum_in_place(flat.data(), flat.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      T v;
+      std::memcpy(static_cast<void*>(&v), flat.data() + k * sizeof(T) / sizeof(double), sizeof(T));
+      if constexpr (std::is_same_v<T, region_state>) v.volume = x[k].volume;
+      x[k] = v;
+    }
+  }
+
   static void add_contact(region_state& r, const mat3& w, double share, double enduring) noexcept {
     r.contacts += share;
     r.enduring += share * enduring;
@@ -262,6 +302,7 @@ private:
   std::vector<double> coord_;
   std::vector<double> frac_, solid_vol_, inertia_;
   std::vector<vec3> spin_;
+  std::vector<region_state> slab_all_;  // distributed: the slabs' global sums for the means
 };
 
 /// One-off measurement of the current step (allocates; use a sampler object in a loop).

@@ -1,0 +1,67 @@
+// rheodem/parallel/mpi_exchange.hpp — the few MPI operations the domain decomposition needs:
+// reductions, and an all-to-all exchange of byte buffers (one per destination rank).
+//
+// Only this header and parallel/slab_domain.hpp include <mpi.h>; a build without
+// RHEODEM_MPI never sees them.
+#pragma once
+
+#include <mpi.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+#include "rheodem/core/error.hpp"
+
+namespace rheodem::parallel {
+
+/// Append the bytes of a trivially copyable value to a buffer.
+template <class T>
+void put(std::vector<char>& buf, const T& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  const std::size_t at = buf.size();
+  buf.resize(at + sizeof(T));
+  std::memcpy(buf.data() + at, &v, sizeof(T));
+}
+/// Read a value written by put() at `at`, and advance `at` past it.
+template <class T>
+T take(const char* buf, std::size_t& at) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  T v;
+  std::memcpy(&v, buf + at, sizeof(T));
+  at += sizeof(T);
+  return v;
+}
+
+namespace detail {
+inline void mpi_check(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) throw configuration_error(std::string("MPI call failed: ") + what);
+}
+}  // namespace detail
+
+/// Buffers out[r] go to rank r; the result holds what every rank sent here, concatenated in
+/// rank order (so the order of what arrives does not depend on timing), with `from` (optional)
+/// receiving the byte offsets of each source's part (size ranks + 1).
+inline std::vector<char> all_to_all(MPI_Comm comm, const std::vector<std::vector<char>>& out,
+                                    std::vector<int>* from = nullptr) {
+  const int P = static_cast<int>(out.size());
+  std::vector<int> send_n(P), recv_n(P), send_at(P + 1, 0), recv_at(P + 1, 0);
+  for (int r = 0; r < P; ++r) send_n[r] = static_cast<int>(out[r].size());
+  detail::mpi_check(MPI_Alltoall(send_n.data(), 1, MPI_INT, recv_n.data(), 1, MPI_INT, comm), "MPI_Alltoall");
+  for (int r = 0; r < P; ++r) {
+    send_at[r + 1] = send_at[r] + send_n[r];
+    recv_at[r + 1] = recv_at[r] + recv_n[r];
+  }
+  std::vector<char> send(static_cast<std::size_t>(send_at[P])), recv(static_cast<std::size_t>(recv_at[P]));
+  for (int r = 0; r < P; ++r)
+    if (send_n[r] > 0) std::memcpy(send.data() + send_at[r], out[r].data(), out[r].size());
+  detail::mpi_check(MPI_Alltoallv(send.data(), send_n.data(), send_at.data(), MPI_BYTE, recv.data(), recv_n.data(),
+                                  recv_at.data(), MPI_BYTE, comm),
+                    "MPI_Alltoallv");
+  if (from) *from = recv_at;
+  return recv;
+}
+
+}  // namespace rheodem::parallel

@@ -1,0 +1,334 @@
+// rheodem/parallel/slab_domain.hpp — MPI domain decomposition into slabs along one axis.
+//
+//   using sim_t = simulation<Law, boundary::lees_edwards, integrate::velocity_verlet, features<>,
+//                            parallel::slab_domain>;
+//   sim_t s;  s.domain = parallel::slab_domain(MPI_COMM_WORLD, 2);  // slabs along z
+//   setup as on one process (every rank identically: scenes are seeded);  s.initialize();
+//
+// Scheme (docs/scaling.md):
+//  * Rank r owns the particles whose wrapped coordinate along the axis lies in the r-th of P equal
+//    slabs of the box. At the first rebuild every rank holds the same full set (a replicated set-up)
+//    and keeps its own; from then on, at each neighbour rebuild, a particle that has left its slab
+//    migrates to its new owner.
+//  * Ghosts: at each rebuild every rank receives, from every other rank, the particles within one
+//    list cutoff (2 a_max + reach + skin) of its slab — periodic distance along a periodic axis —
+//    appended after its owned ones (particles::ghosts). Ghosts keep their real positions in the
+//    one global box: the neighbour list finds each owned–ghost pair through the same periodic
+//    (and Lees–Edwards) image a single process would, so no image remapping is needed and the
+//    sheared boundary needs nothing special as long as the slabs are not cut along x (the
+//    direction the sliding images move in). Between rebuilds the ghosts' positions and
+//    velocities are refreshed from their owners every step, after the integrator's drift.
+//  * Pairs: the list holds pairs with at least one owned particle. A pair across two ranks is
+//    evaluated on both ("newton off"): each applies the force to its own particle and discards the
+//    ghost's. Both hold the pair's record (tangential spring, age) and advance it from the same
+//    state and inputs (the two evaluations are mirror images: r_ij = −r_ji and v_ij = −v_ji
+//    exactly in floating point), so the copies agree without a reverse communication. This costs
+//    the cross pairs twice, which for slabs a few cutoffs thick is a few per cent.
+//  * Contact history travels: a migrating particle takes the records of all its contacts (the
+//    id-keyed table of the rebuild), and its new owner adds those it does not hold already.
+//  * Reductions (the rebuild decision, the overlap guard, the stability check, the law's reach)
+//    make every rank take the same decision.
+//
+// Communication is one all-to-all per rebuild (migration, ghosts) and per step (ghost refresh):
+// simple and exact for any rank count and any slab thickness (a slab thinner than a cutoff
+// receives ghosts from beyond its neighbours), O(P) messages per rank; a neighbour-only exchange
+// is the next step for many ranks. Not yet supported (refused with an error): integrators with
+// per-particle state or separate step velocities (Gear, leapfrog), walls (their per-particle
+// records do not migrate yet), slabs along x with sliding images, periodic axes narrower than two
+// cutoffs, checkpoints.
+#pragma once
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rheodem/core/error.hpp"
+#include "rheodem/core/particles.hpp"
+#include "rheodem/neighbor/pair_history.hpp"
+#include "rheodem/parallel/mpi_exchange.hpp"
+
+namespace rheodem::parallel {
+
+/// Communication counters of a slab domain (docs/scaling.md reports them).
+struct domain_statistics {
+  std::uint64_t migrations = 0;       // particles that left this rank
+  std::uint64_t records_sent = 0;     // contact records sent with them
+  std::uint64_t refresh_bytes = 0;    // bytes sent by ghost refreshes
+  std::uint64_t rebuild_bytes = 0;    // bytes sent by migrations and ghost builds
+  std::uint64_t refreshes = 0;
+  double comm_seconds = 0;            // in the exchanges, waiting for the slowest rank included
+};
+
+class slab_domain {
+public:
+  static constexpr bool distributed = true;
+
+  slab_domain() = default;
+  /// Slabs of `comm`'s ranks along `axis` (0, 1 or 2).
+  explicit slab_domain(MPI_Comm comm, int axis = 2) : comm_(comm), axis_(axis) {
+    if (axis < 0 || axis > 2) throw domain_error("slab_domain axis", axis, "0, 1 or 2");
+  }
+
+  int axis() const noexcept { return axis_; }
+  MPI_Comm communicator() const noexcept { return comm_; }
+  int rank() const {
+    int r = 0;
+    MPI_Comm_rank(comm_, &r);
+    return r;
+  }
+  int ranks() const {
+    int p = 1;
+    MPI_Comm_size(comm_, &p);
+    return p;
+  }
+  const domain_statistics& statistics() const noexcept { return stats_; }
+
+  // ---- reductions (every rank gets the result) ----
+  bool any(bool b) const {
+    int v = b ? 1 : 0, r = 0;
+    detail::mpi_check(MPI_Allreduce(&v, &r, 1, MPI_INT, MPI_LOR, comm_), "MPI_Allreduce");
+    return r != 0;
+  }
+  double max(double x) const {
+    double r = 0;
+    detail::mpi_check(MPI_Allreduce(&x, &r, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+    return r;
+  }
+  double sum(double x) const {
+    double r = 0;
+    detail::mpi_check(MPI_Allreduce(&x, &r, 1, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+    return r;
+  }
+  /// Element-wise sums over ranks, in place (the measurements' partial sums).
+  void sum_in_place(double* x, std::size_t n) const {
+    if (n > 0)
+      detail::mpi_check(MPI_Allreduce(MPI_IN_PLACE, x, static_cast<int>(n), MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
+  }
+
+  /// The rank owning a (wrapped) coordinate along the axis.
+  template <class Box>
+  int owner(const Box& box, double c) const {
+    const int P = ranks();
+    const double lo = box.lo[axis_], L = box.hi[axis_] - box.lo[axis_];
+    const int r = static_cast<int>(std::floor((c - lo) / L * P));
+    return std::clamp(r, 0, P - 1);
+  }
+
+  // ---- the simulation's hooks (simulation.hpp) ----
+
+  /// Before a rebuild: forget the ghosts (they are rebuilt from their owners).
+  void drop_ghosts(particles& p) const {
+    const std::size_t n = p.n_owned();
+    p.for_each_array([n](auto& a) { a.resize(n); });
+    p.ghosts = 0;
+  }
+
+  /// Send the particles that left this rank's slab, each with its contacts' records, and take in
+  /// those that arrive. The first call only keeps this rank's share of a replicated set-up.
+  template <class Box, class Record, class Integrator>
+  void migrate(particles& p, const Box& box, neighbor::pair_history_table<Record>& table, const Integrator& integ) {
+    check_integrator(integ);
+    if constexpr (Box::tilted_images)
+      if (axis_ == 0)
+        throw configuration_error("slab_domain: slabs along x cut the sliding (Lees-Edwards) images; use axis 1 or 2");
+    const int P = ranks(), me = rank();
+    const std::size_t n = p.size();
+    std::vector<int> dest(n);
+    for (std::size_t i = 0; i < n; ++i) dest[i] = owner(box, p.position[i][axis_]);
+    if (replicated_) {  // every rank holds everything: keep mine, nothing to send
+      keep_if(p, [&](std::size_t i) { return dest[i] == me; });
+      replicated_ = false;
+      return;
+    }
+    std::vector<std::vector<char>> out(P);
+    std::vector<std::pair<std::uint32_t, int>> moving;  // (id, destination), sorted by id
+    for (std::size_t i = 0; i < n; ++i)
+      if (dest[i] != me) moving.push_back({p.id[i], dest[i]});
+    std::sort(moving.begin(), moving.end());
+    auto dest_of = [&](std::uint32_t id) {
+      auto it = std::lower_bound(moving.begin(), moving.end(), std::pair<std::uint32_t, int>{id, -1});
+      return it != moving.end() && it->first == id ? it->second : -1;
+    };
+    // Per destination: particle count, particles, record count, records.
+    std::vector<std::vector<char>> parts_out(P), recs_out(P);
+    std::vector<std::uint32_t> n_parts(P, 0), n_recs(P, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (dest[i] != me) {
+        p.for_each_array([&](const auto& a) { put(parts_out[dest[i]], a[i]); });
+        ++n_parts[dest[i]];
+      }
+    for (const auto& e : table.entries()) {
+      const int da = dest_of(e.id_a), db = dest_of(e.id_b);
+      if (da >= 0) { put(recs_out[da], e); ++n_recs[da]; }
+      if (db >= 0 && db != da) { put(recs_out[db], e); ++n_recs[db]; }
+    }
+    for (int r = 0; r < P; ++r) {
+      put(out[r], n_parts[r]);
+      out[r].insert(out[r].end(), parts_out[r].begin(), parts_out[r].end());
+      put(out[r], n_recs[r]);
+      out[r].insert(out[r].end(), recs_out[r].begin(), recs_out[r].end());
+      stats_.rebuild_bytes += r == me ? 0 : out[r].size();
+      stats_.records_sent += n_recs[r];
+    }
+    stats_.migrations += moving.size();
+    std::vector<int> from;
+    const std::vector<char> in = exchange(out, &from);
+    keep_if(p, [&](std::size_t i) { return dest[i] == me; });
+    std::vector<neighbor::keyed_record<Record>> arrived;
+    for (int r = 0; r < P; ++r) {
+      std::size_t at = static_cast<std::size_t>(from[r]);
+      const auto np = take<std::uint32_t>(in.data(), at);
+      for (std::uint32_t k = 0; k < np; ++k)
+        p.for_each_array([&](auto& a) {
+          using T = typename std::decay_t<decltype(a)>::value_type;
+          a.push_back(take<T>(in.data(), at));
+        });
+      const auto nr = take<std::uint32_t>(in.data(), at);
+      for (std::uint32_t k = 0; k < nr; ++k) arrived.push_back(take<neighbor::keyed_record<Record>>(in.data(), at));
+    }
+    // The records this rank does not hold yet (a pair whose two particles were both ghosts here).
+    std::sort(arrived.begin(), arrived.end(),
+              [](const auto& x, const auto& y) { return x.id_a != y.id_a ? x.id_a < y.id_a : x.id_b < y.id_b; });
+    std::vector<neighbor::keyed_record<Record>> merged = table.entries();
+    const std::size_t held = merged.size();
+    for (std::size_t k = 0; k < arrived.size(); ++k) {
+      const auto& e = arrived[k];
+      if (k > 0 && arrived[k - 1].id_a == e.id_a && arrived[k - 1].id_b == e.id_b) continue;
+      if (!table.find(e.id_a, e.id_b)) merged.push_back(e);
+    }
+    if (merged.size() > held) table.assign(std::move(merged));
+  }
+
+  /// After the spatial sort: append, as ghosts, the other ranks' particles within `cutoff` of
+  /// this rank's slab, and remember what to send for the refreshes.
+  template <class Box>
+  void make_ghosts(particles& p, const Box& box, double cutoff) {
+    const int P = ranks(), me = rank();
+    const vec3 L = box.length();
+    for (int a = 0; a < 3; ++a)
+      if (Box::periodic[a] && L[a] < 2 * cutoff)
+        throw configuration_error("slab_domain: a periodic axis is narrower than two neighbour cutoffs "
+                                  "(several images of a partner); not supported across ranks yet");
+    const double lo = box.lo[axis_], La = L[axis_];
+    const bool periodic = Box::periodic[axis_];
+    auto gap = [&](double c, int r) {
+      const double s0 = lo + La * r / P, s1 = lo + La * (r + 1) / P;
+      auto g = [&](double x) { return x < s0 ? s0 - x : (x >= s1 ? x - s1 : 0.0); };
+      return periodic ? std::min({g(c), g(c + La), g(c - La)}) : g(c);
+    };
+    send_.assign(P, {});
+    std::vector<std::vector<char>> out(P);
+    const std::size_t n = p.n_owned();
+    for (std::size_t i = 0; i < n; ++i)
+      for (int r = 0; r < P; ++r)
+        if (r != me && gap(p.position[i][axis_], r) < cutoff) {
+          send_[r].push_back(static_cast<std::uint32_t>(i));
+          p.for_each_array([&](const auto& a) { put(out[r], a[i]); });
+        }
+    for (int r = 0; r < P; ++r) stats_.rebuild_bytes += out[r].size();
+    const std::vector<char> in = exchange(out);
+    std::size_t at = 0, added = 0;
+    while (at < in.size()) {
+      p.for_each_array([&](auto& a) {
+        using T = typename std::decay_t<decltype(a)>::value_type;
+        a.push_back(take<T>(in.data(), at));
+      });
+      ++added;
+    }
+    p.ghosts = added;
+  }
+
+  /// Every step without a rebuild: the owners' current positions, velocities and spins.
+  void refresh_ghosts(particles& p) {
+    const int P = ranks();
+    std::vector<std::vector<char>>& out = refresh_out_;
+    out.resize(P);
+    for (int r = 0; r < P; ++r) {
+      out[r].clear();
+      for (std::uint32_t i : send_[r]) {
+        put(out[r], p.position[i]);
+        put(out[r], p.velocity[i]);
+        put(out[r], p.omega[i]);
+      }
+      stats_.refresh_bytes += out[r].size();
+    }
+    const std::vector<char> in = exchange(out);
+    std::size_t at = 0;
+    for (std::size_t g = p.n_owned(); g < p.size(); ++g) {
+      p.position[g] = take<vec3>(in.data(), at);
+      p.velocity[g] = take<vec3>(in.data(), at);
+      p.omega[g] = take<vec3>(in.data(), at);
+    }
+    ++stats_.refreshes;
+  }
+
+private:
+  std::vector<char> exchange(const std::vector<std::vector<char>>& out, std::vector<int>* from = nullptr) {
+    const double t0 = MPI_Wtime();
+    std::vector<char> in = all_to_all(comm_, out, from);
+    stats_.comm_seconds += MPI_Wtime() - t0;
+    return in;
+  }
+  template <class Integrator>
+  static void check_integrator(const Integrator& integ) {
+    // A run-time refusal, not a static_assert: programs that pick the integrator at run time
+    // (the examples) instantiate every one.
+    if (Integrator::separate_step_velocity)
+      throw configuration_error(std::string("slab_domain: the integrator ") + Integrator::name +
+                                " evaluates forces at separate step velocities, which the ghosts do not carry yet");
+    int arrays = 0;
+    integ.for_each_array([&](auto&&...) { ++arrays; });
+    if (arrays > 0)
+      throw configuration_error(std::string("slab_domain: the integrator ") + Integrator::name +
+                                " keeps per-particle state, which does not migrate yet");
+  }
+  template <class Keep>
+  static void keep_if(particles& p, Keep&& keep) {
+    const std::size_t n = p.size();
+    std::vector<char> k(n);
+    for (std::size_t i = 0; i < n; ++i) k[i] = keep(i) ? 1 : 0;
+    p.for_each_array([&](auto& a) {
+      std::size_t w = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (k[i]) a[w++] = a[i];
+      a.resize(w);
+    });
+  }
+
+  MPI_Comm comm_ = MPI_COMM_WORLD;
+  int axis_ = 2;
+  bool replicated_ = true;
+  std::vector<std::vector<std::uint32_t>> send_;  // per rank: local indices sent as ghosts
+  std::vector<std::vector<char>> refresh_out_;
+  domain_statistics stats_;
+};
+
+/// All owned particles of every rank, sorted by id, on `root` (empty elsewhere): output,
+/// comparisons with a single process.
+inline particles gather_particles(const particles& p, MPI_Comm comm, int root = 0) {
+  int P = 1, me = 0;
+  MPI_Comm_size(comm, &P);
+  MPI_Comm_rank(comm, &me);
+  std::vector<std::vector<char>> out(P);
+  for (std::size_t i = 0; i < p.n_owned(); ++i) p.for_each_array([&](const auto& a) { put(out[root], a[i]); });
+  const std::vector<char> in = all_to_all(comm, out);
+  particles all;
+  std::size_t at = 0;
+  while (at < in.size())
+    all.for_each_array([&](auto& a) {
+      using T = typename std::decay_t<decltype(a)>::value_type;
+      a.push_back(take<T>(in.data(), at));
+    });
+  std::vector<std::uint32_t> order(all.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
+  all.permute(order);
+  return all;
+}
+
+}  // namespace rheodem::parallel

@@ -1,0 +1,395 @@
+// tests/mpi/slab_domain_test.cpp — the MPI slab decomposition against one process, run by
+// ctest under `mpirun -np N` for N = 1, 2, 3, 4, 8 (tests/CMakeLists.txt). Every rank also runs
+// the single-process simulation of the same scene (the boxes are small), so each comparison is
+// made where both trajectories are at hand.
+//
+// Tolerances. On one rank the decomposition must change nothing: bit-for-bit. On several ranks
+// an owned particle's force is summed in another order (its partners' local indices differ), so
+// forces differ from the single process by round-off, ~1e-16 relative; dense sheared granular
+// matter is chaotic and amplifies such differences exponentially with the number of collisions.
+// Over the 300 steps (6 binary collision times) compared here the largest position difference
+// measured was below 1e-11 diameters (2 to 8 ranks); the bound 1e-8 leaves three decades for
+// other machines and thread counts and is still seven decades below what a lost or wrong
+// contact force produces within one step (a missing contact moves its particles by
+// ~F dt²/m ~ 1e-3 d per step here).
+#define DOCTEST_CONFIG_IMPLEMENT
+#include <doctest/doctest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "rheodem/contact/spring_dashpot.hpp"
+#include "rheodem/measure/sampler.hpp"
+#include "rheodem/parallel/slab_domain.hpp"
+#include "rheodem/scenes/homogeneous_shear.hpp"
+
+using namespace rheodem;
+
+namespace {
+
+int world_rank() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+int world_size() {
+  int p = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &p);
+  return p;
+}
+
+using law = contact::linear_spring_dashpot;
+using feats = features<scene_features{.track_age = true}>;
+using serial_sim = simulation<law, boundary::lees_edwards, integrate::velocity_verlet, feats>;
+using mpi_sim = simulation<law, boundary::lees_edwards, integrate::velocity_verlet, feats, parallel::slab_domain>;
+
+template <class Sim>
+void set_up(Sim& s, double box, double skin) {
+  scenes::homogeneous_shear_params p;
+  p.nu = 0.6;
+  p.box = box;
+  p.skin = skin;
+  p.initial_temperature = 0.5;  // a lively start: many contacts form and break in the window
+  scenes::setup_homogeneous_shear(s, p);
+}
+
+/// Shear the single process up to `strain`, then start the distributed simulation from its
+/// state: particles (forces included), box, and the contacts' records by id.
+void start_from(serial_sim& one, mpi_sim& many, double strain) {
+  one.initialize();
+  while (one.box.strain < strain) one.advance();
+  many.parts = one.parts;
+  many.box = one.box;
+  many.contact = one.contact;
+  many.nlist.skin = one.nlist.skin;
+  many.dt = one.dt;
+  many.time = one.time;
+  many.step = one.step;
+  many.initialize();  // distributes the particles; its evaluate-only forces are replaced below
+  many.restore_history(one.history_table());
+  std::vector<std::size_t> at(one.parts.size());
+  for (std::size_t i = 0; i < one.parts.size(); ++i) at[one.parts.id[i]] = i;
+  for (std::size_t i = 0; i < many.parts.n_owned(); ++i) {
+    many.parts.force[i] = one.parts.force[at[many.parts.id[i]]];
+    many.parts.torque[i] = one.parts.torque[at[many.parts.id[i]]];
+  }
+}
+
+/// The pair vector of two copies of a particle, folded through the Lees–Edwards images (a
+/// particle wrapped on one side and not on the other differs by an image, not by physics).
+vec3 image_difference(const boundary::lees_edwards& b, vec3 d) {
+  const vec3 L = b.length();
+  const double sy = std::round(d.y / L.y);
+  d.y -= sy * L.y;
+  d.x -= sy * b.offset;
+  d.x -= L.x * std::round(d.x / L.x);
+  d.z -= L.z * std::round(d.z / L.z);
+  return d;
+}
+
+struct keyed_history {
+  vec3 ut;
+  double age;
+  bool stuck;
+};
+
+/// The touching contacts of the distributed simulation, each once (from the rank owning the
+/// smaller id), gathered on every rank, keyed by the id pair.
+std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> gather_contacts(const mpi_sim& s) {
+  std::vector<std::uint32_t> owned(s.parts.id.begin(), s.parts.id.begin() + static_cast<long>(s.parts.n_owned()));
+  std::sort(owned.begin(), owned.end());
+  std::vector<char> mine;
+  const auto table = s.history_table();
+  for (const auto& e : table.entries())
+    if (e.record.touching && std::binary_search(owned.begin(), owned.end(), e.id_a)) {
+      parallel::put(mine, e.id_a);
+      parallel::put(mine, e.id_b);
+      parallel::put(mine, keyed_history{e.record.ut, e.record.age, e.record.stuck});
+    }
+  std::vector<std::vector<char>> out(world_size(), mine);
+  const std::vector<char> in = parallel::all_to_all(MPI_COMM_WORLD, out);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> all;
+  std::size_t at = 0;
+  while (at < in.size()) {
+    const auto a = parallel::take<std::uint32_t>(in.data(), at);
+    const auto b = parallel::take<std::uint32_t>(in.data(), at);
+    const auto h = parallel::take<keyed_history>(in.data(), at);
+    CHECK_MESSAGE(all.count({a, b}) == 0, "contact (" << a << ", " << b << ") reported by two ranks");
+    all[{a, b}] = h;
+  }
+  return all;
+}
+
+std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> contacts_of(const serial_sim& s) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> all;
+  const auto table = s.history_table();
+  for (const auto& e : table.entries())
+    if (e.record.touching) all[{e.id_a, e.id_b}] = {e.record.ut, e.record.age, e.record.stuck};
+  return all;
+}
+
+struct comparison {
+  double position = 0, velocity = 0, omega = 0, ut = 0, age = 0;
+  std::size_t missing_contacts = 0, extra_contacts = 0;
+};
+
+/// Compare the distributed state with the single process's, particle by particle and contact by
+/// contact (every rank gets the same result).
+comparison compare(const serial_sim& one, const mpi_sim& many) {
+  comparison c;
+  const particles all = parallel::gather_particles(many.parts, MPI_COMM_WORLD, 0);
+  if (world_rank() == 0) {
+    REQUIRE(all.size() == one.parts.size());
+    std::vector<std::size_t> at(one.parts.size());
+    for (std::size_t i = 0; i < one.parts.size(); ++i) at[one.parts.id[i]] = i;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      REQUIRE(all.id[k] == k);  // every id once
+      const std::size_t i = at[k];
+      c.position = std::max(c.position, norm(image_difference(one.box, all.position[k] - one.parts.position[i])));
+      c.velocity = std::max(c.velocity, norm(all.velocity[k] - one.parts.velocity[i]));
+      c.omega = std::max(c.omega, norm(all.omega[k] - one.parts.omega[i]));
+    }
+  }
+  const auto mc = gather_contacts(many);
+  const auto sc = contacts_of(one);
+  for (const auto& [key, h] : sc) {
+    auto it = mc.find(key);
+    if (it == mc.end()) { ++c.missing_contacts; continue; }
+    c.ut = std::max(c.ut, norm(it->second.ut - h.ut));
+    c.age = std::max(c.age, std::abs(it->second.age - h.age));
+  }
+  for (const auto& [key, h] : mc) c.extra_contacts += sc.count(key) == 0;
+  double v[5] = {c.position, c.velocity, c.omega, c.ut, c.age};
+  MPI_Bcast(v, 5, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  c.position = v[0], c.velocity = v[1], c.omega = v[2];
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("slab domain: owned particles partition the system, every id once") {
+  mpi_sim s;
+  set_up(s, 7, 0.3);
+  s.initialize();
+  const double n = s.domain.sum(static_cast<double>(s.parts.n_owned()));
+  serial_sim one;
+  set_up(one, 7, 0.3);
+  CHECK(n == static_cast<double>(one.parts.size()));
+  for (std::size_t i = 0; i < s.parts.n_owned(); ++i)
+    CHECK(s.domain.owner(s.box, s.parts.position[i].z) == s.domain.rank());
+  if (world_size() > 1) CHECK(s.domain.sum(static_cast<double>(s.parts.ghosts)) > 0);
+}
+
+TEST_CASE("slab domain: one rank is the single process bit for bit") {
+  if (world_size() != 1) return;
+  serial_sim one;
+  mpi_sim many;
+  set_up(one, 7, 0.3);
+  set_up(many, 7, 0.3);
+  one.initialize();
+  many.initialize();
+  for (int k = 0; k < 300; ++k) {
+    one.advance();
+    many.advance();
+  }
+  REQUIRE(many.parts.size() == one.parts.size());
+  for (std::size_t i = 0; i < one.parts.size(); ++i) {
+    CHECK(many.parts.id[i] == one.parts.id[i]);
+    CHECK(many.parts.position[i].x == one.parts.position[i].x);
+    CHECK(many.parts.position[i].y == one.parts.position[i].y);
+    CHECK(many.parts.position[i].z == one.parts.position[i].z);
+    CHECK(many.parts.velocity[i].x == one.parts.velocity[i].x);
+    CHECK(many.parts.omega[i].z == one.parts.omega[i].z);
+  }
+  CHECK(many.nlist.builds == one.nlist.builds);
+}
+
+TEST_CASE("slab domain: sheared across the Lees-Edwards boundary, any rank count, to round-off") {
+  // Strain offsets: none, a quarter of the box, and short of the fold at L_x/2, which the window
+  // crosses (the offset jumps to -L_x/2 at the next rebuild); slabs along z and along y (y: the
+  // ghosts that cross the sheared boundary carry the x-shift of the sliding image).
+  for (int axis : {2, 1})
+    for (double strain0 : {0.0, 0.25, 0.48}) {
+      CAPTURE(axis);
+      CAPTURE(strain0);
+      serial_sim one;
+      mpi_sim many;
+      many.domain = parallel::slab_domain(MPI_COMM_WORLD, axis);
+      set_up(one, 7, 0.3);
+      start_from(one, many, strain0);
+      for (int k = 0; k < 300; ++k) {
+        one.advance();
+        many.advance();
+      }
+      const comparison c = compare(one, many);
+      CHECK(c.position < 1e-8);
+      CHECK(c.velocity < 1e-8);
+      CHECK(c.omega < 1e-8);
+      CHECK(c.missing_contacts == 0);
+      CHECK(c.extra_contacts == 0);
+      CHECK(c.ut < 1e-8);
+      CHECK(c.age < 1e-12);
+      if (world_rank() == 0) MESSAGE("ranks " << world_size() << " axis " << axis << ": max |dx| " << c.position);
+    }
+}
+
+TEST_CASE("slab domain: contact history travels with migrating particles") {
+  // The whole sheared box drifts along z at 50 γ̇ d (a Galilean boost: no force changes), so the
+  // particles cross slab boundaries all the time, and a skin of 0.015 d rebuilds — and migrates —
+  // every second step: every contact whose particle changes rank must arrive with its spring and
+  // age, or its force differs at once.
+  serial_sim one;
+  mpi_sim many;
+  set_up(one, 7, 0.015);
+  set_up(many, 7, 0.015);
+  start_from(one, many, 0.1);
+  const vec3 drift{0, 0, 50};
+  for (auto& v : one.parts.velocity) v += drift;
+  for (std::size_t i = 0; i < many.parts.n_owned(); ++i) many.parts.velocity[i] += drift;
+  const std::size_t builds0 = one.nlist.builds;
+  const double t0 = one.time;
+  for (int k = 0; k < 300; ++k) {
+    one.advance();
+    many.advance();
+    const double n = many.domain.sum(static_cast<double>(many.parts.n_owned()));
+    REQUIRE(n == static_cast<double>(one.parts.size()));
+  }
+  CHECK(one.nlist.builds - builds0 >= 140);
+  const double migrated = many.domain.sum(static_cast<double>(many.domain.statistics().migrations));
+  const double records = many.domain.sum(static_cast<double>(many.domain.statistics().records_sent));
+  // Boundary crossings expected from the drift alone: N × (drift distance / slab thickness); the
+  // peculiar motion (~0.01 d over the window) changes that by a few per cent.
+  const double expected = static_cast<double>(one.parts.size()) * drift.z * (one.time - t0) * world_size() / one.box.length().z;
+  if (world_size() > 1) {
+    CHECK(migrated > 0.8 * expected);
+    CHECK(migrated < 1.2 * expected);
+    CHECK(records > 2 * migrated);  // each with its contacts (Z ≈ 4 here)
+  }
+  const comparison c = compare(one, many);
+  CHECK(c.position < 1e-8);
+  CHECK(c.velocity < 1e-8);
+  CHECK(c.missing_contacts == 0);
+  CHECK(c.extra_contacts == 0);
+  CHECK(c.ut < 1e-8);
+  CHECK(c.age < 1e-12);
+  if (world_rank() == 0) MESSAGE("ranks " << world_size() << ": migrations " << migrated << " (drift alone: " << expected << "), records " << records << ", max |dx| " << c.position);
+}
+
+TEST_CASE("slab domain: the sampler's measurements reduce over ranks") {
+  // Stress (kinetic and contact, solidlike and fluidlike), temperatures, coordination, order
+  // parameter and solid fraction of the box and of slabs along y (with the slab mean velocity
+  // removed), against the single process at the same step. The states differ by round-off
+  // (~1e-14, above), so do the sums; 1e-9 relative is far above that and far below the 1/N
+  // change of one particle counted twice or lost (N = 393).
+  for (int axis : {2, 1}) {
+    CAPTURE(axis);
+    serial_sim one;
+    mpi_sim many;
+    many.domain = parallel::slab_domain(MPI_COMM_WORLD, axis);
+    set_up(one, 7, 0.3);
+    start_from(one, many, 0.2);
+    for (int k = 0; k < 99; ++k) {
+      one.advance();
+      many.advance();
+    }
+    one.advance<true>();
+    many.advance<true>();
+    for (auto mean : {measure::mean_velocity::box, measure::mean_velocity::slab}) {
+      measure::sampler_options o;
+      o.slabs = mean == measure::mean_velocity::slab ? 4 : 1;
+      o.mean = mean;
+      measure::sampler<serial_sim> s1(o);
+      measure::sampler<mpi_sim> sN(o);
+      const measure::snapshot a = s1(one), b = sN(many);
+      auto close = [](double x, double y, double scale) { return std::abs(x - y) <= 1e-9 * scale; };
+      REQUIRE(b.slab.size() == a.slab.size());
+      for (std::size_t r = 0; r <= a.slab.size(); ++r) {
+        const auto& x = r == 0 ? a.box : a.slab[r - 1];
+        const auto& y = r == 0 ? b.box : b.slab[r - 1];
+        CAPTURE(r);
+        const double sig = std::abs(measure::pressure(x.stress.total()));
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) {
+            CHECK(close(y.stress.kinetic(i, j), x.stress.kinetic(i, j), sig));
+            CHECK(close(y.stress.contact(i, j), x.stress.contact(i, j), sig));
+            CHECK(close(y.stress.contact_solid(i, j), x.stress.contact_solid(i, j), sig));
+            CHECK(close(y.stress.kinetic_fluid(i, j), x.stress.kinetic_fluid(i, j), sig));
+          }
+        CHECK(y.particles == x.particles);
+        CHECK(close(y.contacts, x.contacts, 1));
+        CHECK(close(y.enduring, x.enduring, 1));
+        CHECK(close(y.temperature(), x.temperature(), x.temperature()));
+        CHECK(close(y.rotational_temperature(), x.rotational_temperature(), x.rotational_temperature()));
+        CHECK(close(y.solid_fraction(), x.solid_fraction(), 1));
+        CHECK(y.volume == x.volume);
+      }
+      CHECK(a.box.enduring > 0);  // the order parameter is not trivially 0 = 0
+    }
+  }
+}
+
+TEST_CASE("slab domain: ranks that own no particle") {
+  // A dilute cluster across the middle of a tall periodic box: with 4 or 8 ranks along z,
+  // the upper ones own nothing for the whole run (and hold at most ghosts).
+  using psim = simulation<law, boundary::periodic_box, integrate::velocity_verlet, feats>;
+  using pmpi = simulation<law, boundary::periodic_box, integrate::velocity_verlet, feats, parallel::slab_domain>;
+  auto build = [](auto& s) {
+    s.box = boundary::periodic_box({0, 0, 0}, {6, 6, 24});
+    s.contact = scenes::homogeneous_shear_contact<law>(scenes::homogeneous_shear_params{});
+    s.nlist.skin = 0.3;
+    const counter_rng rng(7, 1);
+    auto cur = rng.make_cursor();
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j)
+        for (int k = 0; k < 2; ++k)
+          s.parts.add({0.6 + 1.05 * i, 0.6 + 1.05 * j, 11.5 + 1.02 * k}, 0.5, 1.0,
+                      {cur.uniform() - 0.5, cur.uniform() - 0.5, 0.2 * (cur.uniform() - 0.5)});
+    s.dt = s.collision_time() / 50;
+  };
+  psim one;
+  pmpi many;
+  build(one);
+  build(many);
+  one.initialize();
+  many.initialize();
+  for (int k = 0; k < 300; ++k) {
+    one.advance();
+    many.advance();
+  }
+  if (world_size() >= 4 && world_rank() == world_size() - 1) CHECK(many.parts.n_owned() == 0);
+  const particles all = parallel::gather_particles(many.parts, MPI_COMM_WORLD, 0);
+  if (world_rank() == 0) {
+    REQUIRE(all.size() == one.parts.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < one.parts.size(); ++i) {
+      const std::size_t k = one.parts.id[i];
+      vec3 d = all.position[k] - one.parts.position[i];
+      for (int a = 0; a < 3; ++a) d[a] -= one.box.length()[a] * std::round(d[a] / one.box.length()[a]);
+      worst = std::max(worst, norm(d));
+    }
+    CHECK(worst < 1e-8);
+  }
+}
+
+TEST_CASE("slab domain: refuses what it does not support, with the reason") {
+  mpi_sim s;
+  s.domain = parallel::slab_domain(MPI_COMM_WORLD, 0);
+  set_up(s, 7, 0.3);
+  CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("slabs along x"), configuration_error);
+  CHECK_THROWS_AS(parallel::slab_domain(MPI_COMM_WORLD, 3), domain_error);
+}
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  doctest::Context ctx(argc, argv);
+  if (world_rank() != 0) ctx.setOption("out", "/dev/null");  // one report; failures set every rank's code
+  int rc = ctx.run();
+  int worst = 0;
+  MPI_Allreduce(&rc, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return worst;
+}
