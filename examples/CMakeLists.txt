@@ -6,3 +6,8 @@ foreach(src ${example_sources})
   target_link_libraries(${name} PRIVATE rheodem::rheodem rheodem_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
+# With RHEODEM_MPI the homogeneous-shear example runs under mpirun (slabs along z); one rank gives
+# the digits of the build without MPI.
+if(RHEODEM_MPI)
+  target_link_libraries(homogeneous_shear PRIVATE rheodem::mpi)
+endif()

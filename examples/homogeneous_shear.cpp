@@ -30,15 +30,23 @@
 // W strain units are run first (not averaged), then S strain units with a sample every N steps.
 // Progress (strain, ETA) goes to stderr at most every 2 s; results to stdout.
 //
+// MPI (built with -DRHEODEM_MPI=ON): `mpirun -np N homogeneous_shear ...` runs the same scene over
+// N ranks in slabs along z (parallel/slab_domain.hpp) and prints the same report, with
+// "ranks": N, from rank 0; one rank, with or without mpirun, gives the digits of the build without
+// MPI. The per-particle files (--vtk, --dump, --contacts) and checkpoints are refused over several
+// ranks for now; --profile and --series are written by rank 0.
+//
 // Structure: all the run's state lives in shear_run<Law, Integrator> (simulation + sampler +
 // averages + the step counters of both phases), and main() is parse → set up → advance the
 // phases → report. A checkpoint then only has to save and restore that object.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "cli.hpp"
@@ -51,10 +59,41 @@
 #include "rheodem/io/vtk.hpp"
 #include "rheodem/io/vtp.hpp"
 #include "rheodem/scenes/shear_run.hpp"
+#ifdef RHEODEM_MPI
+#include "rheodem/parallel/slab_domain.hpp"
+#endif
 
 namespace {
 
 using namespace rheodem;
+
+#ifdef RHEODEM_MPI
+using domain_t = parallel::slab_domain;
+/// MPI for the whole program: started first, finalized at exit (also after a usage error).
+int start_mpi(int& argc, char**& argv) {
+  MPI_Init(&argc, &argv);
+  std::atexit([] {
+    int done = 0;
+    MPI_Finalized(&done);
+    if (!done) MPI_Finalize();
+  });
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+int world_ranks() {
+  int p = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &p);
+  return p;
+}
+[[noreturn]] void abort_all() { MPI_Abort(MPI_COMM_WORLD, 1); std::exit(1); }
+#else
+using domain_t = single_domain;
+int start_mpi(int&, char**&) { return 0; }
+int world_ranks() { return 1; }
+[[noreturn]] void abort_all() { std::exit(1); }
+#endif
+int rank = 0;  // this process's rank (0 without MPI): the one that prints
 
 /// The command line: the run (scenes::shear_run_options) plus names and files.
 struct options {
@@ -74,7 +113,7 @@ void advance(Run& r, const options& o, std::optional<io::vtp_series>& frames) {
   using sim_t = typename Run::sim_t;
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t first = r.sim.step;
-  auto progress = every_seconds(2.0, [&](const sim_t& s) {
+  auto progress = every_seconds(rank == 0 ? 2.0 : 1e300, [&](const sim_t& s) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double done = static_cast<double>(s.step - first), left = static_cast<double>(r.total_steps() - s.step);
     std::fprintf(stderr, "strain %.3f of %.3f (%s), ETA %.0f s\n", s.box.strain,
@@ -95,13 +134,16 @@ template <class Run>
 void report(const Run& r, const options& o) {
   const auto& s = r.sim;
   const auto& a = r.averages;
+  const std::size_t n = r.particle_count();  // every rank: a reduction over them
   if (o.json) {
-    io::json_writer j(std::cout);
+    std::ostringstream out;
+    io::json_writer j(out);
     r.write_json(j, {o.contact, o.integrator});
-  } else {
-    const double pss = static_cast<double>(s.parts.size()) * static_cast<double>(r.total_steps()) / r.stepping_seconds;
+    if (rank == 0) std::cout << out.str();
+  } else if (rank == 0) {
+    const double pss = static_cast<double>(n) * static_cast<double>(r.total_steps()) / r.stepping_seconds;
     const auto t = a.stress(measure::part::total);
-    std::printf("N = %zu, steps = %llu, dt = %.4g, samples = %zu\n", s.parts.size(),
+    std::printf("N = %zu, steps = %llu, dt = %.4g, samples = %zu\n", n,
                 static_cast<unsigned long long>(r.total_steps()), s.dt, a.samples());
     auto line = [](const char* name, measure::estimate e) { std::printf("%-22s %.6g +- %.2g\n", name, e.value, e.error); };
     line("sigma_yy", t[1]);
@@ -117,6 +159,7 @@ void report(const Run& r, const options& o) {
 
 template <class Run>
 void write_files(Run& r, const options& o) {
+  if (rank != 0) return;  // over MPI only the averaged files are allowed, and rank 0 has them all
   auto open = [](const std::string& name) {
     std::ofstream f(name);
     if (!f) throw io_error("cannot open '" + name + "' for writing");
@@ -152,6 +195,7 @@ void write_files(Run& r, const options& o) {
 
 int main(int argc, char** argv) {
   using namespace rheodem;
+  rank = start_mpi(argc, argv);
   cli::parser args(argc, argv,
                    "usage: homogeneous_shear [--nu NU in (0,0.66), default 0.6] [--mu MU >= 0, 0.5] [--e E in (0,1], 0.7] "
                    "[--kstar K > 0, 1e5] [--box L >= 2.6, 14] [--strain S > 0, 5] [--warmup W >= 0, 2] [--seed N, 1] "
@@ -226,13 +270,16 @@ int main(int argc, char** argv) {
     if (o.run.protocol.pressure > 0) args.fail("--oscillate and --pressure: choose one protocol");
     o.run.protocol.amplitude = a, o.run.protocol.omega = w;
   }
+  if (world_ranks() > 1)
+    for (const char* f : {"--vtk", "--dump", "--contacts", "--checkpoint", "--resume"})
+      if (args.has(f)) args.fail(std::string(f) + ": not supported over several MPI ranks yet (run it on one)");
   // Default one thread: the force loop scales, but on a shared or small machine OpenMP barriers in
   // the per-step particle loops can cost far more than they save (measured: 80x slower with 2
   // threads on a loaded 2-core machine at N = 393). Ask for threads explicitly.
   parallel::set_threads(static_cast<int>(args.get_int("--threads", 1, 1, 4096)));
   try {
     cli::dispatch(o.contact, o.integrator, [&]<class Law, class Integrator>() {
-      using run_t = scenes::shear_run<Law, Integrator>;
+      using run_t = scenes::shear_run<Law, Integrator, domain_t>;
       auto check = [](const char* name, double saved, double given) {
         cli::require_resumed_flag(cli::flag_of(name).c_str(), saved, given);
       };
@@ -246,7 +293,11 @@ int main(int argc, char** argv) {
       write_files(*r, o);
     });
   } catch (const rheodem::error& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 1;
+    if (world_ranks() == 1) {
+      std::cerr << "error: " << e.what() << '\n';
+      return 1;
+    }
+    std::cerr << "error (rank " << rank << "): " << e.what() << '\n';
+    abort_all();  // a rank that stops alone would leave the others waiting in a collective
   }
 }

@@ -4,12 +4,13 @@
 # Every test includes the Python module's (ctest -R python) and the VTK reader's (io_vtk_reader).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# the Python module and its tests (pybind11, pytest, numpy) and the VTK reader test (python3-vtk9)
-bash scripts/deps.sh python3 python3-dev pybind11-dev python3-pybind11 python3-pytest python3-numpy python3-vtk9
+# the Python module and its tests (pybind11, pytest, numpy), the VTK reader test (python3-vtk9)
+# and the MPI build and tests (Open MPI: -DRHEODEM_MPI=ON, ctest -R mpi under mpirun)
+bash scripts/deps.sh python3 python3-dev pybind11-dev python3-pybind11 python3-pytest python3-numpy python3-vtk9 openmpi-bin libopenmpi-dev
 build=${BUILD_DIR:-build}
 jobs=${JOBS:-$(nproc)}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRHEODEM_BUILD_TESTS=ON -DRHEODEM_BUILD_EXAMPLES=ON \
-      -DRHEODEM_BUILD_BENCH=OFF -DRHEODEM_BUILD_PYTHON=ON -DPython_EXECUTABLE=/usr/bin/python3 ${CMAKE_ARGS:-}
+      -DRHEODEM_BUILD_BENCH=OFF -DRHEODEM_BUILD_PYTHON=ON -DRHEODEM_MPI=ON -DPython_EXECUTABLE=/usr/bin/python3 ${CMAKE_ARGS:-}
 cmake --build "$build" -j "$jobs"
 (cd "$build" && ctest --output-on-failure -j "$jobs")
 

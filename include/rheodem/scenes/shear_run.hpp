@@ -12,13 +12,21 @@
 //   scenes::shear_run<contact::linear_spring_dashpot, integrate::velocity_verlet> r(o);
 //   r.advance();                        // or r.advance(progress, snapshots, ...): extra observers
 //   io::json_writer j(std::cout);  r.write_json(j, {"linear", "velocity_verlet"});
+//
+// Domain: the process layout (core/domain.hpp). With parallel::slab_domain the same run goes over
+// MPI ranks: every rank sets up the same scene and keeps its slab; the measurements are reduced
+// over ranks, so every rank holds the same averages (write the JSON from one). Checkpoints are
+// single-process only for now (save() and resuming refuse a run over several ranks; on one rank
+// the decomposition is the identity and both work as without MPI).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <string_view>
 
+#include "rheodem/core/domain.hpp"
 #include "rheodem/core/error.hpp"
 #include "rheodem/core/parallel.hpp"
 #include "rheodem/io/checkpoint.hpp"
@@ -83,10 +91,10 @@ struct require_same_parameters {
   }
 };
 
-template <class Law, class Integrator>
+template <class Law, class Integrator, class Domain = single_domain>
 class shear_run {
 public:
-  using sim_t = simulation<Law, boundary::lees_edwards, Integrator, features<>>;
+  using sim_t = simulation<Law, boundary::lees_edwards, Integrator, features<>, Domain>;
 
   sim_t sim;
   measure::sampler<sim_t> sampler;
@@ -111,6 +119,7 @@ public:
   shear_run(const shear_run_options& o, const std::string& checkpoint_file, Check&& check = {})
       : opt_(o), scene_(o.scene) {
     o.validate();
+    if (ranks() > 1) throw configuration_error("resume: checkpoints of a run over several MPI ranks are not supported yet");
     begin_protocol();
     resume(checkpoint_file, check);
     plan();
@@ -154,17 +163,30 @@ public:
   /// Save the complete state: the simulation plus the averages, the packing report, the scene and
   /// the protocol (a resumed run must use the same ones).
   void save(const std::string& file) const {
+    if (ranks() > 1) throw configuration_error("checkpoint: a run over several MPI ranks cannot be checkpointed yet");
     io::save_checkpoint(file, sim, io::named("avg", averages), io::named("packing", packing), io::named("scene", scene_),
                         io::named("protocol", protocol()), io::named("oscillation.response", response));
   }
 
-  /// The report: the keys of `homogeneous_shear --json`, in its order (docs/output.md).
+  /// Particles in the whole system (over every rank).
+  std::size_t particle_count() const {
+    return static_cast<std::size_t>(sim.domain.sum(static_cast<double>(sim.parts.n_owned())));
+  }
+  /// Processes the run is spread over (1 without MPI).
+  int ranks() const noexcept {
+    if constexpr (Domain::distributed) return sim.domain.ranks();
+    else return 1;
+  }
+
+  /// The report: the keys of `homogeneous_shear --json`, in its order (docs/output.md). Over MPI
+  /// ranks, every rank must call it (the particle count is a reduction); write it from one.
   void write_json(io::json_writer& j, shear_run_names names) const {
     const shear_run_options& o = opt_;
     const auto& a = averages;
-    const double pss = static_cast<double>(sim.parts.size()) * static_cast<double>(total_steps()) / stepping_seconds;
+    const std::size_t n_particles = particle_count();
+    const double pss = static_cast<double>(n_particles) * static_cast<double>(total_steps()) / stepping_seconds;
     j.begin_object()
-        .value("n_particles", sim.parts.size())
+        .value("n_particles", n_particles)
         .value("steps", static_cast<long long>(total_steps()))
         .value("samples", a.samples())
         .value("nu", o.scene.nu)
@@ -178,6 +200,7 @@ public:
         .value("contact", names.contact)
         .value("integrator", names.integrator)
         .value("threads", parallel::max_threads())
+        .value("ranks", ranks())
         .value("dt", sim.dt)
         .value("t_star", sampler.t_star())
         .value("packing_max_overlap", packing.max_overlap);
@@ -196,10 +219,29 @@ public:
       j.value("storage_modulus", response.storage_modulus()).value("loss_modulus", response.loss_modulus());
     }
     io::write_steady_state(j, a);
+    if constexpr (Domain::distributed) {
+      // Over ranks: the ghost share, the time in exchanges (the slowest rank's) and the bytes per
+      // step (docs/scaling.md). On one rank the report is the single process's.
+      if (ranks() > 1) write_mpi_statistics(j, n_particles);
+    }
     j.value("wall_seconds", stepping_seconds).value("particle_steps_per_second", pss).end_object();
   }
 
 private:
+  /// Over several ranks (called for a distributed domain only, so only it instantiates this).
+  void write_mpi_statistics(io::json_writer& j, std::size_t n_particles) const {
+    const auto& st = sim.domain.statistics();
+    const double ghosts = sim.domain.sum(static_cast<double>(sim.parts.ghosts));
+    const double bytes = sim.domain.sum(static_cast<double>(st.refresh_bytes + st.rebuild_bytes));
+    j.begin_object("mpi")
+        .value("slab_axis", sim.domain.axis())
+        .value("ghost_fraction", ghosts / static_cast<double>(n_particles))
+        .value("comm_seconds", sim.domain.max(st.comm_seconds))
+        .value("bytes_per_step", bytes / static_cast<double>(std::max<std::uint64_t>(total_steps(), 1)))
+        .value("migrations", sim.domain.sum(static_cast<double>(st.migrations)))
+        .end_object();
+  }
+
   shear_run_options opt_;
   homogeneous_shear_params scene_;  // the checkpoint's scene when resumed
 
