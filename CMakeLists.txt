@@ -45,7 +45,8 @@ if(RHEODEM_MPI)
   add_library(rheodem::mpi ALIAS rheodem_mpi)
   set_target_properties(rheodem_mpi PROPERTIES EXPORT_NAME mpi)
   target_link_libraries(rheodem_mpi INTERFACE rheodem MPI::MPI_CXX)
-  target_compile_definitions(rheodem_mpi INTERFACE RHEODEM_MPI=1)
+  # MPI's C interface only: its deprecated C++ bindings warn under -Wextra in users' builds
+  target_compile_definitions(rheodem_mpi INTERFACE RHEODEM_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
 
 # Warnings for the project's own targets (not imposed on consumers).

@@ -21,3 +21,6 @@ cmake --install "$build" --prefix "$prefix" >/dev/null
 cmake -S tests/consumer -B "$prefix/consumer-build" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
 cmake --build "$prefix/consumer-build" -j "$jobs"
 "$prefix/consumer-build/consumer"
+# and its law over MPI ranks (the package was built with RHEODEM_MPI; CI runs as root)
+OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 \
+  mpirun --oversubscribe -np 3 "$prefix/consumer-build/consumer_mpi"

@@ -14,7 +14,6 @@
 // ~F dt²/m ~ 1e-3 d per step here).
 #define DOCTEST_CONFIG_IMPLEMENT
 #include <doctest/doctest.h>
-#include <mpi.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +25,7 @@
 #include "rheodem/measure/sampler.hpp"
 #include "rheodem/parallel/slab_domain.hpp"
 #include "rheodem/scenes/homogeneous_shear.hpp"
+#include "rheodem/scenes/shear_run.hpp"
 
 using namespace rheodem;
 
@@ -329,6 +329,43 @@ TEST_CASE("slab domain: the sampler's measurements reduce over ranks") {
       }
       CHECK(a.box.enduring > 0);  // the order parameter is not trivially 0 = 0
     }
+  }
+}
+
+TEST_CASE("slab domain: the flagship run, volume- and pressure-controlled and oscillatory") {
+  // scenes::shear_run over ranks against the single process: the averages after a short window
+  // (0.15 strain units after 0.05 of warm-up). The protocols steer the box from the reduced
+  // measurements (the height from σ_yy), so every rank must take the same decision at every
+  // sample. Round-off grows over the ~1400 steps to ~1e-9 relative in the averages and the
+  // height (measured: 1.0e-9 in the height at 3 ranks; the height control feeds the stress back);
+  // 1e-7 is far below a difference in what is measured or how the box is driven.
+  for (int protocol = 0; protocol < 3; ++protocol) {
+    CAPTURE(protocol);
+    scenes::shear_run_options o;
+    o.scene.box = 7;
+    o.warmup = 0.05;
+    o.strain = 0.15;
+    o.sample_every = 5;
+    if (protocol == 1) o.protocol.pressure = 300, o.protocol.pressure_relaxation = 0.05;
+    if (protocol == 2) o.protocol.amplitude = 0.1, o.protocol.omega = 20;
+    scenes::shear_run<law, integrate::velocity_verlet> one(o);
+    scenes::shear_run<law, integrate::velocity_verlet, parallel::slab_domain> many(o);
+    one.advance();
+    many.advance();
+    CHECK(many.ranks() == world_size());
+    CHECK(many.particle_count() == one.sim.parts.size());
+    CHECK(many.averages.samples() == one.averages.samples());
+    auto rel = [](measure::estimate a, measure::estimate b) { return std::abs(a.value - b.value) / std::abs(b.value); };
+    CHECK(rel(many.averages.shear_stress(), one.averages.shear_stress()) < 1e-7);
+    CHECK(rel(many.averages.pressure(), one.averages.pressure()) < 1e-7);
+    CHECK(rel(many.averages.temperature(), one.averages.temperature()) < 1e-7);
+    CHECK(rel(many.averages.coordination(), one.averages.coordination()) < 1e-7);
+    CHECK(rel(many.averages.order_parameter(), one.averages.order_parameter()) < 1e-7);
+    CHECK(rel(many.averages.solid_fraction(), one.averages.solid_fraction()) < 1e-7);
+    if (protocol == 1) CHECK(std::abs(many.sim.box.length().y - one.sim.box.length().y) < 1e-7 * one.sim.box.length().y);
+    if (protocol == 2) CHECK(std::abs(many.response.storage_modulus() - one.response.storage_modulus()) <
+                             1e-7 * std::abs(one.response.storage_modulus()));
+    if (protocol == 1) CHECK(std::abs(one.sim.box.length().y - 7) > 1e-3);  // the height did move
   }
 }
 

@@ -5,6 +5,13 @@
 // RHEODEM_MPI never sees them.
 #pragma once
 
+// Only MPI's C interface is used: skip the deprecated C++ bindings, which warn under -Wextra.
+#ifndef OMPI_SKIP_MPICXX
+#define OMPI_SKIP_MPICXX 1
+#endif
+#ifndef MPICH_SKIP_MPICXX
+#define MPICH_SKIP_MPICXX 1
+#endif
 #include <mpi.h>
 
 #include <cstddef>

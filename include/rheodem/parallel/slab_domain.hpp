@@ -38,6 +38,13 @@
 // cutoffs, checkpoints.
 #pragma once
 
+// Only MPI's C interface is used: skip the deprecated C++ bindings, which warn under -Wextra.
+#ifndef OMPI_SKIP_MPICXX
+#define OMPI_SKIP_MPICXX 1
+#endif
+#ifndef MPICH_SKIP_MPICXX
+#define MPICH_SKIP_MPICXX 1
+#endif
 #include <mpi.h>
 
 #include <algorithm>
