@@ -33,8 +33,9 @@
 // MPI (built with -DRHEODEM_MPI=ON): `mpirun -np N homogeneous_shear ...` runs the same scene over
 // N ranks in slabs along z (parallel/slab_domain.hpp) and prints the same report, with
 // "ranks": N, from rank 0; one rank, with or without mpirun, gives the digits of the build without
-// MPI. The per-particle files (--vtk, --dump, --contacts) and checkpoints are refused over several
-// ranks for now; --profile and --series are written by rank 0.
+// MPI. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. The
+// per-particle files (--vtk, --dump, --contacts) are refused over several ranks for now;
+// --profile and --series are written by rank 0.
 //
 // Structure: all the run's state lives in shear_run<Law, Integrator> (simulation + sampler +
 // averages + the step counters of both phases), and main() is parse → set up → advance the
@@ -271,7 +272,7 @@ int main(int argc, char** argv) {
     o.run.protocol.amplitude = a, o.run.protocol.omega = w;
   }
   if (world_ranks() > 1)
-    for (const char* f : {"--vtk", "--dump", "--contacts", "--checkpoint", "--resume"})
+    for (const char* f : {"--vtk", "--dump", "--contacts"})
       if (args.has(f)) args.fail(std::string(f) + ": not supported over several MPI ranks yet (run it on one)");
   // Default one thread: the force loop scales, but on a shared or small machine OpenMP barriers in
   // the per-step particle loops can cost far more than they save (measured: 80x slower with 2

@@ -36,6 +36,13 @@ if(RHEODEM_MPI)
     set_tests_properties(mpi_np${np} PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT
       "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
+  # the example's checkpoint written on 2 ranks, resumed on 3 and on 1
+  if(RHEODEM_BUILD_EXAMPLES)
+    add_test(NAME mpi_cli_checkpoint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/cli_checkpoint.sh ${MPIEXEC_PROGRAM}
+                                             $<TARGET_FILE:homogeneous_shear>)
+    set_tests_properties(mpi_cli_checkpoint PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT
+      "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
 endif()
 
 # The CLI tests (test_reliability, test_cli) run the example programs: a missing binary fails

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "rheodem/contact/spring_dashpot.hpp"
+#include "rheodem/io/checkpoint.hpp"
 #include "rheodem/measure/sampler.hpp"
 #include "rheodem/parallel/slab_domain.hpp"
 #include "rheodem/scenes/homogeneous_shear.hpp"
@@ -367,6 +368,54 @@ TEST_CASE("slab domain: the flagship run, volume- and pressure-controlled and os
                              1e-7 * std::abs(one.response.storage_modulus()));
     if (protocol == 1) CHECK(std::abs(one.sim.box.length().y - 7) > 1e-3);  // the height did move
   }
+}
+
+TEST_CASE("slab domain: a checkpoint of a run over ranks resumes on any rank count") {
+  // 300 steps over the ranks, a checkpoint (one single-process image, gathered on rank 0 and
+  // sent to all), then 300 more steps resumed on one process and on all the ranks, against the
+  // uninterrupted single process: the same to round-off (the checkpoint's list is rebuilt, so
+  // the rebuild steps shift; see the tolerance note at the top).
+  serial_sim ref;
+  mpi_sim many;
+  set_up(ref, 7, 0.3);
+  start_from(ref, many, 0.1);
+  for (int k = 0; k < 300; ++k) {
+    ref.advance();
+    many.advance();
+  }
+  const serial_sim gathered = many.domain.gather_simulation<serial_sim>(many);
+  std::vector<std::byte> image;
+  if (world_rank() == 0) image = io::encode_checkpoint(gathered);
+  unsigned long long size = image.size();
+  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  image.resize(size);
+  MPI_Bcast(image.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  serial_sim one;
+  mpi_sim again;
+  io::decode_checkpoint(image, one);
+  io::decode_checkpoint(image, again);
+  again.domain.distribute_loaded(again);
+  CHECK(again.domain.sum(static_cast<double>(again.parts.n_owned())) == static_cast<double>(ref.parts.size()));
+  for (int k = 0; k < 300; ++k) {
+    ref.advance();
+    one.advance();
+    again.advance();
+  }
+  const comparison c1 = compare(ref, again);  // resumed on the ranks
+  CHECK(c1.position < 1e-8);
+  CHECK(c1.velocity < 1e-8);
+  CHECK(c1.missing_contacts == 0);
+  CHECK(c1.extra_contacts == 0);
+  CHECK(c1.ut < 1e-8);
+  CHECK(c1.age < 1e-12);
+  double worst = 0;  // resumed on one process
+  std::vector<std::size_t> at(ref.parts.size());
+  for (std::size_t i = 0; i < ref.parts.size(); ++i) at[ref.parts.id[i]] = i;
+  for (std::size_t i = 0; i < one.parts.size(); ++i)
+    worst = std::max(worst, norm(image_difference(ref.box, one.parts.position[i] - ref.parts.position[at[one.parts.id[i]]])));
+  CHECK(one.parts.size() == ref.parts.size());
+  CHECK(worst < 1e-8);
+  CHECK(one.history_table().entries().size() > 0);
 }
 
 TEST_CASE("slab domain: ranks that own no particle") {

@@ -51,6 +51,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -60,6 +61,10 @@
 #include "rheodem/parallel/mpi_exchange.hpp"
 
 namespace rheodem::parallel {
+
+/// All owned particles of every rank, sorted by id, on `root` (empty elsewhere): output,
+/// comparisons with a single process, checkpoints. Collective.
+inline particles gather_particles(const particles& p, MPI_Comm comm, int root = 0);
 
 /// Communication counters of a slab domain (docs/scaling.md reports them).
 struct domain_statistics {
@@ -125,6 +130,68 @@ public:
     const int r = static_cast<int>(std::floor((c - lo) / L * P));
     return std::clamp(r, 0, P - 1);
   }
+
+  // ---- checkpoints: one single-process file, whatever the rank count ----
+
+  /// A single-process copy of the distributed simulation `s` on rank `root` (default-constructed
+  /// elsewhere), for io::save_checkpoint: every rank's owned particles (by id, with the forces of
+  /// the last step), the box, the parameters and clocks, a neighbour list built afresh and the
+  /// records of every touching contact (each once, from the rank owning its smaller id).
+  /// Collective. `Serial` is the same simulation with the single_domain. The copy's list is its
+  /// own (rebuilt now: positions wrapped, a Lees–Edwards offset folded), so a run resumed from it
+  /// continues the distributed one to round-off, not bit for bit.
+  template <class Serial, class Sim>
+  Serial gather_simulation(const Sim& s, int root = 0) const {
+    static_assert(std::is_same_v<typename Serial::record, typename Sim::record>, "the same law and features");
+    std::vector<std::uint32_t> owned(s.parts.id.begin(), s.parts.id.begin() + static_cast<long>(s.parts.n_owned()));
+    std::sort(owned.begin(), owned.end());
+    const int P = ranks();
+    std::vector<std::vector<char>> out(P);
+    const auto table = s.history_table();
+    for (const auto& e : table.entries())
+      if (e.record.touching && std::binary_search(owned.begin(), owned.end(), e.id_a)) put(out[root], e);
+    const std::vector<char> in = all_to_all(comm_, out);
+    particles all = gather_particles(s.parts, comm_, root);
+    Serial one;
+    if (rank() != root) return one;
+    one.parts = std::move(all);
+    one.box = s.box;
+    one.contact = s.contact;
+    one.gravity = s.gravity;
+    one.damping = s.damping;
+    one.integrator = s.integrator;
+    one.nlist.skin = s.nlist.skin;
+    one.dt = s.dt;
+    one.time = s.time;
+    one.step = s.step;
+    one.max_overlap = s.max_overlap;
+    one.overlap_limit = s.overlap_limit;
+    one.guard_every = s.guard_every;
+    one.displacement_limit = s.displacement_limit;
+    one.force_dt = s.force_dt;
+    one.rebuild();
+    std::vector<neighbor::keyed_record<typename Sim::record>> entries;
+    for (std::size_t at = 0; at < in.size();) entries.push_back(take<neighbor::keyed_record<typename Sim::record>>(in.data(), at));
+    std::sort(entries.begin(), entries.end(),
+              [](const auto& x, const auto& y) { return x.id_a != y.id_a ? x.id_a < y.id_a : x.id_b < y.id_b; });
+    neighbor::pair_history_table<typename Sim::record> t;
+    t.assign(std::move(entries));
+    one.restore_history(t);
+    if (s.initialized()) one.mark_initialized();
+    return one;
+  }
+
+  /// After io::load_checkpoint into a distributed simulation on every rank (each then holds the
+  /// whole system, as after a replicated set-up): over several ranks, distribute it now (a
+  /// rebuild: each rank keeps its slab, with the contact records, and makes its ghosts). On one
+  /// rank nothing changes, so the run continues bit for bit as without MPI.
+  template <class Sim>
+  void distribute_loaded(Sim& s) {
+    replicated_ = true;
+    if (ranks() > 1) s.rebuild();
+  }
+
+  void barrier() const { detail::mpi_check(MPI_Barrier(comm_), "MPI_Barrier"); }
 
   // ---- the simulation's hooks (simulation.hpp) ----
 
@@ -253,6 +320,8 @@ public:
   /// Every step without a rebuild: the owners' current positions, velocities and spins.
   void refresh_ghosts(particles& p) {
     const int P = ranks();
+    // No ghosts made yet: a one-rank run resumed from a checkpoint steps on its restored list
+    if (send_.size() != static_cast<std::size_t>(P)) send_.assign(P, {});
     std::vector<std::vector<char>>& out = refresh_out_;
     out.resize(P);
     for (int r = 0; r < P; ++r) {
@@ -315,9 +384,7 @@ private:
   domain_statistics stats_;
 };
 
-/// All owned particles of every rank, sorted by id, on `root` (empty elsewhere): output,
-/// comparisons with a single process.
-inline particles gather_particles(const particles& p, MPI_Comm comm, int root = 0) {
+inline particles gather_particles(const particles& p, MPI_Comm comm, int root) {
   int P = 1, me = 0;
   MPI_Comm_size(comm, &P);
   MPI_Comm_rank(comm, &me);

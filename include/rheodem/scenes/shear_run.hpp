@@ -15,9 +15,9 @@
 //
 // Domain: the process layout (core/domain.hpp). With parallel::slab_domain the same run goes over
 // MPI ranks: every rank sets up the same scene and keeps its slab; the measurements are reduced
-// over ranks, so every rank holds the same averages (write the JSON from one). Checkpoints are
-// single-process only for now (save() and resuming refuse a run over several ranks; on one rank
-// the decomposition is the identity and both work as without MPI).
+// over ranks, so every rank holds the same averages (write the JSON from one). A checkpoint is
+// one single-process file whatever the rank count (rank 0 writes it); a run resumes from it on any
+// number of ranks — bit for bit on one, to round-off on several (the state is redistributed).
 #pragma once
 
 #include <algorithm>
@@ -119,7 +119,6 @@ public:
   shear_run(const shear_run_options& o, const std::string& checkpoint_file, Check&& check = {})
       : opt_(o), scene_(o.scene) {
     o.validate();
-    if (ranks() > 1) throw configuration_error("resume: checkpoints of a run over several MPI ranks are not supported yet");
     begin_protocol();
     resume(checkpoint_file, check);
     plan();
@@ -163,7 +162,18 @@ public:
   /// Save the complete state: the simulation plus the averages, the packing report, the scene and
   /// the protocol (a resumed run must use the same ones).
   void save(const std::string& file) const {
-    if (ranks() > 1) throw configuration_error("checkpoint: a run over several MPI ranks cannot be checkpointed yet");
+    if constexpr (Domain::distributed) {
+      if (ranks() > 1) {  // the whole system, gathered on rank 0 into a single-process simulation
+        using serial_t = simulation<Law, boundary::lees_edwards, Integrator, features<>>;
+        const serial_t one = sim.domain.template gather_simulation<serial_t>(sim);
+        if (sim.domain.rank() == 0)
+          io::save_checkpoint(file, one, io::named("avg", averages), io::named("packing", packing),
+                              io::named("scene", scene_), io::named("protocol", protocol()),
+                              io::named("oscillation.response", response));
+        sim.domain.barrier();  // the file is complete when save() returns on any rank
+        return;
+      }
+    }
     io::save_checkpoint(file, sim, io::named("avg", averages), io::named("packing", packing), io::named("scene", scene_),
                         io::named("protocol", protocol()), io::named("oscillation.response", response));
   }
@@ -261,6 +271,7 @@ private:
   void resume(const std::string& file, Check& check) {
     io::checkpoint_extras x;
     io::load_checkpoint(file, sim, x);
+    if constexpr (Domain::distributed) sim.domain.distribute_loaded(sim);  // every rank read it all
     const auto saved = x.get<homogeneous_shear_params>("scene");
     const homogeneous_shear_params& given = opt_.scene;
     check("nu", saved.nu, given.nu);
