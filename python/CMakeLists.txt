@@ -42,6 +42,11 @@ install(FILES ${rheodem_python_sources} DESTINATION ${RHEODEM_PYTHON_INSTALL_DIR
 set(rheodem_pytest_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};OMP_NUM_THREADS=1")
 if(RHEODEM_BUILD_EXAMPLES)
   list(APPEND rheodem_pytest_env "RHEODEM_EXAMPLES_DIR=${CMAKE_BINARY_DIR}/examples")
+  # an MPI build: the schema test also runs homogeneous_shear on 2 ranks (its "mpi" key)
+  if(RHEODEM_MPI)
+    list(APPEND rheodem_pytest_env "RHEODEM_MPIRUN=${MPIEXEC_EXECUTABLE}" "OMPI_ALLOW_RUN_AS_ROOT=1"
+         "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
 endif()
 add_test(NAME python
          COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python

@@ -4,6 +4,7 @@ keys, and every printed key must be documented, every key documented as "always"
 and every value must have the documented type. The docs cannot drift from the programs."""
 import json
 import math
+import os
 import pathlib
 import re
 import subprocess
@@ -168,8 +169,17 @@ def test_output_matches_the_documented_schema(examples_dir, tmp_path, prog):
     exe = example(examples_dir, prog)
     inputs = csv_inputs(examples_dir, tmp_path) if prog == "fit_closures" else {}
     seen = set()
-    for extra in RUNS[prog]:
-        cmd = [str(exe), *TINY[prog], *(a.format(**inputs) for a in extra), "--json"]
+    runs = [([], extra) for extra in RUNS[prog]]
+    # Keys printed only by a run over MPI ranks ("mpi"): in an MPI build (RHEODEM_MPIRUN, set by
+    # CMake) homogeneous_shear runs on 2 ranks too; without MPI they cannot appear.
+    mpirun = os.environ.get("RHEODEM_MPIRUN")
+    mpi_only = {k for k, (_, when) in table.items() if "MPI ranks" in when}
+    if prog == "homogeneous_shear" and mpirun:
+        runs.append(([mpirun, "--oversubscribe", "-np", "2"], []))
+    elif not mpirun:
+        table = {k: v for k, v in table.items() if k not in mpi_only}
+    for launcher, extra in runs:
+        cmd = [*launcher, str(exe), *TINY[prog], *(a.format(**inputs) for a in extra), "--json"]
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
         assert p.returncode == 0, f"{' '.join(cmd)}: {p.stderr[-300:]}"
         out = json.loads(p.stdout)

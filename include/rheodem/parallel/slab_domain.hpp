@@ -206,7 +206,7 @@ public:
   /// those that arrive. The first call only keeps this rank's share of a replicated set-up.
   template <class Box, class Record, class Integrator>
   void migrate(particles& p, const Box& box, neighbor::pair_history_table<Record>& table, const Integrator& integ) {
-    check_integrator(integ);
+    if (ranks() > 1) check_integrator(integ);  // one rank has no ghosts and keeps every array in order
     if constexpr (Box::tilted_images)
       if (axis_ == 0)
         throw configuration_error("slab_domain: slabs along x cut the sliding (Lees-Edwards) images; use axis 1 or 2");
