@@ -17,14 +17,22 @@
 //
 // The run itself is the library's scenes::couette_run (the Python module runs the same object);
 // this program parses the flags and adds its observers: progress, checkpoints and files.
+//
+// MPI (built with -DRHEODEM_MPI=ON): `mpirun -np N couette_slice ...` runs the same scene over N
+// ranks in slabs along x (parallel/slab_domain.hpp; the walls act on every rank's particles and
+// their forces are summed over the ranks) and prints the same report, with "ranks": N, from rank
+// 0. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. The
+// per-particle files (--vtk, --contacts, --lammps-data) are refused over several ranks for now.
 #include <cstdint>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli.hpp"
+#include "mpi_support.hpp"
 #include "rheodem/core/parallel.hpp"
 #include "rheodem/io/contacts_vtp.hpp"
 #include "rheodem/io/json.hpp"
@@ -36,6 +44,8 @@
 namespace {
 
 using namespace rheodem;
+using examples_mpi::domain_t, examples_mpi::world_ranks;
+int rank = 0;  // this process's rank (0 without MPI): the one that prints
 
 /// The particle and contact files of a run (none changes the trajectory).
 struct outputs {
@@ -53,7 +63,7 @@ void advance(Run& r, const scenes::couette_run_plan& plan, const std::string& ch
   if (frames && r.shear_step < r.shear_steps && r.shear_step % frame_every == 0)
     frames->write(r.sim, r.shear_step / frame_every);
   r.advance([&](const Run& s) {
-    if (s.shear_step % report_every == 0)
+    if (rank == 0 && s.shear_step % report_every == 0)
       std::cerr << "t = " << static_cast<double>(s.shear_step) * s.sim.dt << " / " << plan.time << "  max overlap "
                 << s.sim.max_overlap << '\n';
     if (checkpoint_every > 0 && !checkpoint_file.empty() && s.shear_step % checkpoint_every == 0) s.save(checkpoint_file);
@@ -89,7 +99,7 @@ void run(const scenes::couette_slice_params& p, const scenes::couette_run_plan& 
   using run_t = scenes::couette_run<System>;
   std::optional<run_t> r;
   if (resume_file.empty()) {
-    r.emplace(p, plan, &std::cerr, [&](const System& settled) {
+    r.emplace(p, plan, rank == 0 ? &std::cerr : nullptr, [&](const System& settled) {
       if (lammps_data.empty()) return;
       std::ofstream os(lammps_data);
       if (!os) throw io_error("--lammps-data: cannot open " + lammps_data);
@@ -103,20 +113,23 @@ void run(const scenes::couette_slice_params& p, const scenes::couette_run_plan& 
   std::optional<io::vtp_series> frames;
   if (out.vtk_every > 0) frames.emplace(out.vtk_file, io::vtp_options{r->sampler.t_star});
   advance(*r, plan, checkpoint_file, checkpoint_every, frames, out.vtk_every);
+  // Every rank writes the report (it holds reductions over them); rank 0 prints it.
+  std::ostringstream report;
   if (json) {
-    io::json_writer j(std::cout);
+    io::json_writer j(report);
     r->write_json(j);
   } else {
     const auto res = r->sampler.results();
-    std::cout << "particles " << r->sim.parts.size() << ", steps " << r->shear_step << ", " << r->stepping_seconds << " s\n"
+    report << "particles " << r->particle_count() << ", steps " << r->shear_step << ", " << r->stepping_seconds << " s\n"
               << "wall shear stress " << res.wall_shear_stress.value << " +- " << res.wall_shear_stress.error << '\n'
               << "wall normal stress " << res.wall_normal_stress.value << " +- " << res.wall_normal_stress.error << '\n'
               << "stress ratio " << res.stress_ratio.value << " +- " << res.stress_ratio.error << '\n'
               << "bed height " << res.bed_height.value << " +- " << res.bed_height.error << '\n'
               << "y nu vx op\n";
     for (std::size_t b = 0; b < res.y.size(); ++b)
-      std::cout << res.y[b] << ' ' << res.nu[b] << ' ' << res.vx[b] << ' ' << res.op[b] << '\n';
+      report << res.y[b] << ' ' << res.nu[b] << ' ' << res.vx[b] << ' ' << res.op[b] << '\n';
   }
+  if (rank == 0) std::cout << report.str();
   std::cout.flush();
   write_outputs(*r, out);
 }
@@ -124,6 +137,7 @@ void run(const scenes::couette_slice_params& p, const scenes::couette_run_plan& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  rank = examples_mpi::start_mpi(argc, argv);
   cli::parser args(argc, argv,
                    "usage: couette_slice [--nu0 NU in (0,0.66)] [--mu MU >= 0] [--mu-wall MW >= 0] [--e E in (0,1]]\n"
                    "         [--shear-rate G >= 0] [--vz VZ] [--box L >= 5] [--time T > 0] [--warmup W >= 0]\n"
@@ -202,11 +216,20 @@ int main(int argc, char** argv) {
   if (args.has("--contacts") && (out.contacts_file.size() <= 4 || !out.contacts_file.ends_with(".vtp")))
     args.fail("--contacts = '" + out.contacts_file + "': must be a FILE.vtp");
 
+  if (world_ranks() > 1)
+    for (const char* f : {"--vtk", "--contacts", "--lammps-data"})
+      if (args.has(f)) args.fail(std::string(f) + ": not supported over several MPI ranks yet (run it on one)");
+
   try {
-    if (p.closed) run<scenes::closed_gap_system>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, args.has("--json"), out);
-    else run<scenes::couette_system>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, args.has("--json"), out);
+    const bool json = args.has("--json");
+    if (p.closed) run<scenes::closed_gap_system_on<domain_t>>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, json, out);
+    else run<scenes::couette_system_on<domain_t>>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, json, out);
   } catch (const rheodem::error& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
+    if (world_ranks() == 1) {
+      std::cerr << "error: " << e.what() << '\n';
+      return 2;
+    }
+    std::cerr << "error (rank " << rank << "): " << e.what() << '\n';
+    examples_mpi::abort_all();
   }
 }

@@ -59,41 +59,14 @@
 #include "rheodem/io/lammps_dump.hpp"
 #include "rheodem/io/vtk.hpp"
 #include "rheodem/io/vtp.hpp"
+#include "mpi_support.hpp"
 #include "rheodem/scenes/shear_run.hpp"
-#ifdef RHEODEM_MPI
-#include "rheodem/parallel/slab_domain.hpp"
-#endif
 
 namespace {
 
 using namespace rheodem;
 
-#ifdef RHEODEM_MPI
-using domain_t = parallel::slab_domain;
-/// MPI for the whole program: started first, finalized at exit (also after a usage error).
-int start_mpi(int& argc, char**& argv) {
-  MPI_Init(&argc, &argv);
-  std::atexit([] {
-    int done = 0;
-    MPI_Finalized(&done);
-    if (!done) MPI_Finalize();
-  });
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
-int world_ranks() {
-  int p = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &p);
-  return p;
-}
-[[noreturn]] void abort_all() { MPI_Abort(MPI_COMM_WORLD, 1); std::exit(1); }
-#else
-using domain_t = single_domain;
-int start_mpi(int&, char**&) { return 0; }
-int world_ranks() { return 1; }
-[[noreturn]] void abort_all() { std::exit(1); }
-#endif
+using examples_mpi::domain_t, examples_mpi::world_ranks;
 int rank = 0;  // this process's rank (0 without MPI): the one that prints
 
 /// The command line: the run (scenes::shear_run_options) plus names and files.
@@ -196,7 +169,7 @@ void write_files(Run& r, const options& o) {
 
 int main(int argc, char** argv) {
   using namespace rheodem;
-  rank = start_mpi(argc, argv);
+  rank = examples_mpi::start_mpi(argc, argv);
   cli::parser args(argc, argv,
                    "usage: homogeneous_shear [--nu NU in (0,0.66), default 0.6] [--mu MU >= 0, 0.5] [--e E in (0,1], 0.7] "
                    "[--kstar K > 0, 1e5] [--box L >= 2.6, 14] [--strain S > 0, 5] [--warmup W >= 0, 2] [--seed N, 1] "
@@ -299,6 +272,6 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::cerr << "error (rank " << rank << "): " << e.what() << '\n';
-    abort_all();  // a rank that stops alone would leave the others waiting in a collective
+    examples_mpi::abort_all();
   }
 }

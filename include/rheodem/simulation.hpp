@@ -73,8 +73,6 @@ public:
   using record = neighbor::contact_record<typename Law::template history<double>, Features::track_age>;
   using wall_type = boundary::basic_plane_wall<typename Law::params>;
   static constexpr std::size_t n_walls = Features::walls;
-  // Wall records are per-particle arrays that do not migrate yet (parallel/slab_domain.hpp).
-  static_assert(!(Domain::distributed && n_walls > 0), "walls are not supported across MPI ranks yet");
 
   // ---- state (public: a system is a plain bundle; invariants are restored by initialize()) ----
   particles parts;
@@ -240,12 +238,19 @@ public:
     nlist.reach = law_reach();
     auto& table = history_scratch_;  // a member: its buffers are reused from rebuild to rebuild
     if constexpr (record::stores) table.gather(parts, box, nlist, records);
-    if constexpr (Domain::distributed) domain.drop_ghosts(parts);
+    if constexpr (Domain::distributed) {
+      domain.drop_ghosts(parts);
+      if constexpr (n_walls > 0) wall_records.resize(parts.size());  // rows parallel to the owned particles
+    }
     for (std::size_t i = 0; i < parts.size(); ++i) box.wrap(parts.position[i], parts.velocity[i]);
     box.on_rebuild();
     // Distributed: particles that left this rank's slab go to their new owners, each with the
     // records of its contacts (the table), then every rank appends the ghosts its pairs need.
-    if constexpr (Domain::distributed) domain.migrate(parts, box, table, integrator);
+    // The wall records travel as rows of their particles.
+    if constexpr (Domain::distributed) {
+      if constexpr (n_walls > 0) domain.migrate(parts, box, table, integrator, wall_records);
+      else domain.migrate(parts, box, table, integrator);
+    }
     sort_spatially();
     if constexpr (Domain::distributed) domain.make_ghosts(parts, box, domain.max(nlist.cutoff_max(parts)));
     nlist.build(parts, box, time);
@@ -313,6 +318,14 @@ private:
       const double mw = contact::wall_forces<Sample, Commit, separate, Law>(parts, walls, wall_records, wall_samples, box,
                                                                             wf, dt, motion, F, T);
       mo = std::max(mo, mw);
+      // Each rank has its owned particles' share of a wall's force; a time step's is the total.
+      if constexpr (Domain::distributed)
+        if (diagnostics) {
+          std::array<double, 3 * n_walls> sum{};
+          for (std::size_t w = 0; w < n_walls; ++w) for (int a = 0; a < 3; ++a) sum[3 * w + a] = wf[w][a];
+          domain.sum_in_place(sum.data(), sum.size());
+          for (std::size_t w = 0; w < n_walls; ++w) wf[w] = {sum[3 * w], sum[3 * w + 1], sum[3 * w + 2]};
+        }
     }
     if constexpr (Features::gravity || Features::external_damping) {
       for (std::size_t i = 0; i < n; ++i) {

@@ -17,6 +17,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <map>
 #include <utility>
 #include <vector>
@@ -25,6 +27,7 @@
 #include "rheodem/io/checkpoint.hpp"
 #include "rheodem/measure/sampler.hpp"
 #include "rheodem/parallel/slab_domain.hpp"
+#include "rheodem/scenes/couette_run.hpp"
 #include "rheodem/scenes/homogeneous_shear.hpp"
 #include "rheodem/scenes/shear_run.hpp"
 
@@ -91,6 +94,11 @@ vec3 image_difference(const boundary::lees_edwards& b, vec3 d) {
   d.z -= L.z * std::round(d.z / L.z);
   return d;
 }
+/// The Couette slice is periodic along x only.
+vec3 image_difference(const boundary::couette_box& b, vec3 d) {
+  d.x -= b.length().x * std::round(d.x / b.length().x);
+  return d;
+}
 
 struct keyed_history {
   vec3 ut;
@@ -100,7 +108,8 @@ struct keyed_history {
 
 /// The touching contacts of the distributed simulation, each once (from the rank owning the
 /// smaller id), gathered on every rank, keyed by the id pair.
-std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> gather_contacts(const mpi_sim& s) {
+template <class Sim>
+std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> gather_contacts(const Sim& s) {
   std::vector<std::uint32_t> owned(s.parts.id.begin(), s.parts.id.begin() + static_cast<long>(s.parts.n_owned()));
   std::sort(owned.begin(), owned.end());
   std::vector<char> mine;
@@ -125,7 +134,8 @@ std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> gather_contacts
   return all;
 }
 
-std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> contacts_of(const serial_sim& s) {
+template <class Sim>
+std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> contacts_of(const Sim& s) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, keyed_history> all;
   const auto table = s.history_table();
   for (const auto& e : table.entries())
@@ -140,7 +150,8 @@ struct comparison {
 
 /// Compare the distributed state with the single process's, particle by particle and contact by
 /// contact (every rank gets the same result).
-comparison compare(const serial_sim& one, const mpi_sim& many) {
+template <class Serial, class Many>
+comparison compare(const Serial& one, const Many& many) {
   comparison c;
   const particles all = parallel::gather_particles(many.parts, MPI_COMM_WORLD, 0);
   if (world_rank() == 0) {
@@ -459,6 +470,201 @@ TEST_CASE("slab domain: ranks that own no particle") {
     }
     CHECK(worst < 1e-8);
   }
+}
+
+namespace {
+using couette_feats = features<scene_features{.walls = 3, .gravity = true, .track_age = true}>;
+using couette_serial = simulation<law, boundary::couette_box, integrate::velocity_verlet, couette_feats>;
+using couette_mpi = simulation<law, boundary::couette_box, integrate::velocity_verlet, couette_feats, parallel::slab_domain>;
+
+/// A small open-top Couette slice (5 × 5 d, N = 153, k_n = 2e4 m g/d) poured and settled for
+/// 1.5 t0 on one process with the walls at rest, then the moving wall starts at 5 sqrt(g d) and
+/// the whole scene is boosted by `boost` along x (walls and floor included: the physics is the
+/// unboosted scene's, but the particles cross slabs along x all the time). The distributed run
+/// starts from that state: particles (forces included), walls, their records and the contacts'.
+void start_couette(couette_serial& one, couette_mpi& many, double boost, double skin) {
+  scenes::couette_slice_params p;
+  p.length_x = 5;
+  p.gap = 5;
+  p.fill_height = 5;
+  p.kn = 2e4;
+  p.skin = skin;
+  auto g = scenes::setup_couette_slice(one, p);
+  one.initialize();
+  while (one.time < 1.5) one.advance();
+  g.set_motion(one, 5 + boost, 0);
+  one.walls[boundary::couette_slice::fixed_wall].velocity.x = boost;
+  one.walls[boundary::couette_slice::floor_wall].velocity.x = boost;
+  for (auto& v : one.parts.velocity) v.x += boost;
+  many.parts = one.parts;
+  many.box = one.box;
+  many.walls = one.walls;
+  many.wall_records = one.wall_records;
+  many.gravity = one.gravity;
+  many.contact = one.contact;
+  many.nlist.skin = one.nlist.skin;
+  many.dt = one.dt;
+  many.time = one.time;
+  many.step = one.step;
+  many.initialize();  // distributes the particles and their wall records
+  many.restore_history(one.history_table());
+  std::vector<std::size_t> at(one.parts.size());
+  for (std::size_t i = 0; i < one.parts.size(); ++i) at[one.parts.id[i]] = i;
+  for (std::size_t i = 0; i < many.parts.n_owned(); ++i) {
+    many.parts.force[i] = one.parts.force[at[many.parts.id[i]]];
+    many.parts.torque[i] = one.parts.torque[at[many.parts.id[i]]];
+  }
+}
+
+/// Largest difference of the wall records (by particle id) between the single process and the
+/// distributed run's single-process copy on rank 0 (gather_simulation), and the count of wall
+/// contacts touching in one and not the other. Every rank gets the result.
+std::array<double, 4> compare_walls(const couette_serial& one, const couette_mpi& many) {
+  const couette_serial copy = many.domain.gather_simulation<couette_serial>(many);
+  std::array<double, 4> d{};  // ut, age, mismatched touching flags, wall contacts
+  if (world_rank() == 0) {
+    REQUIRE(copy.wall_records.size() == one.parts.size());
+    std::vector<std::size_t> at(one.parts.size());
+    for (std::size_t i = 0; i < one.parts.size(); ++i) at[one.parts.id[i]] = i;
+    for (std::size_t k = 0; k < copy.parts.size(); ++k)
+      for (std::size_t w = 0; w < couette_serial::n_walls; ++w) {
+        const auto& a = copy.wall_records[k][w];
+        const auto& b = one.wall_records[at[copy.parts.id[k]]][w];
+        if (a.touching != b.touching) d[2] += 1;
+        if (!a.touching || !b.touching) continue;
+        d[0] = std::max(d[0], norm(a.ut - b.ut));
+        d[1] = std::max(d[1], std::abs(a.age - b.age));
+        d[3] += 1;
+      }
+  }
+  MPI_Bcast(d.data(), 4, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  return d;
+}
+}  // namespace
+
+TEST_CASE("slab domain: the walled Couette slice with gravity, slabs along x, y and z, to round-off") {
+  // The settled bed sheared by the sliding wall: particle-wall contacts on the floor and both side
+  // walls form, slide (mu_w = 1, wall gamma_t = 20) and break on every rank. Along x the scene drifts at 20
+  // sqrt(g d) with a skin of 0.05 d, so particles touching the walls and the floor migrate
+  // (with their wall records) every few steps; along y the walls belong to the end ranks; along z
+  // the upper ranks own nothing once the bed has fallen. Tolerances as in the Lees-Edwards case
+  // (the header comment); the wall force is a sum over ~40 contacts of ~10 m g each, summed in
+  // another order over ranks: 1e-8 relative to its size.
+  for (int axis : {0, 1, 2}) {
+    CAPTURE(axis);
+    const double boost = axis == 0 ? 20.0 : 0.0;
+    const double skin = axis == 0 ? 0.05 : 0.3;
+    couette_serial one;
+    couette_mpi many;
+    many.domain = parallel::slab_domain(MPI_COMM_WORLD, axis);
+    start_couette(one, many, boost, skin);
+    double wall_force = 0, wall_force_scale = 0;
+    for (int k = 0; k < 600; ++k) {
+      one.advance();
+      many.advance();
+      for (std::size_t w = 0; w < couette_serial::n_walls; ++w) {
+        wall_force = std::max(wall_force, norm(many.wall_force[w] - one.wall_force[w]));
+        wall_force_scale = std::max(wall_force_scale, norm(one.wall_force[w]));
+      }
+    }
+    CHECK(many.domain.sum(static_cast<double>(many.parts.n_owned())) == static_cast<double>(one.parts.size()));
+    const comparison c = compare(one, many);
+    CHECK(c.position < 1e-8);
+    CHECK(c.velocity < 1e-8);
+    CHECK(c.omega < 1e-8);
+    CHECK(c.missing_contacts == 0);
+    CHECK(c.extra_contacts == 0);
+    CHECK(c.ut < 1e-8);
+    CHECK(c.age < 1e-12);
+    CHECK(wall_force_scale > 10);  // the floor carries the bed's weight, ~N m g
+    CHECK(wall_force < 1e-8 * wall_force_scale);
+    const auto w = compare_walls(one, many);
+    CHECK(w[3] >= 10);  // wall contacts were there to compare (19 measured)
+    CHECK(w[2] == 0);
+    CHECK(w[0] < 1e-8);
+    CHECK(w[1] < 1e-12);
+    const double migrated = many.domain.sum(static_cast<double>(many.domain.statistics().migrations));
+    if (axis == 0 && world_size() > 1) CHECK(migrated > static_cast<double>(one.parts.size()));
+    if (world_rank() == 0)
+      MESSAGE("couette, ranks " << world_size() << " axis " << axis << ": max |dx| " << c.position << ", wall force "
+              << wall_force << " of " << wall_force_scale << ", wall contacts " << w[3] << ", migrations " << migrated);
+  }
+}
+
+TEST_CASE("slab domain: the Couette run's measurements and checkpoints over ranks") {
+  // scenes::couette_run over the ranks (slabs along x) against one process. The single process
+  // settles the bed (1.5 t0: fallen onto the floor, still compacting) and saves it; the ranks
+  // resume that file (a settle is thousands of steps, over which two trajectories part by chaos,
+  // not by error). Then 400 shear steps, samples every 20: wall stresses, bed height and top, the
+  // profiles of nu, v_x and the order parameter, the stress series. The states differ by round-off
+  // (~1e-13, the cases above), so do the sums: 1e-7 relative is far above that and far below one
+  // particle or contact counted twice or lost (1/153 of a count). The same run stopped half way,
+  // saved on the ranks and resumed on them continues to the same report.
+  using couette_run_serial = scenes::couette_run<scenes::couette_system>;
+  using couette_run_mpi = scenes::couette_run<scenes::couette_system_on<parallel::slab_domain>>;
+  scenes::couette_slice_params p;
+  p.length_x = p.gap = p.fill_height = 5;
+  p.kn = 2e4;
+  p.settle_min_time = 1.5;
+  p.settle_kinetic = 1e9;  // settled as soon as the minimum time is up
+  scenes::couette_run_plan plan;
+  plan.warmup = 0;
+  plan.sample_every = 20;
+  plan.series_interval = 0.02;
+  // the run's dt within 0.1 % (the packing's particle masses): 400 and 200 steps after rounding
+  const double dt = law::collision_time(scenes::couette_particle_contact(p), 0.5, 1.0) / p.dt_fraction;
+  plan.time = 400 * dt;
+  scenes::couette_run_plan half = plan;
+  half.time = 200 * dt;
+  const std::string tag = std::to_string(world_size()) + "_" + std::to_string(world_rank());
+  const std::string settled = "mpi_couette_settled_" + tag + ".bin";  // one per rank: same contents
+  const std::string halfway = "mpi_couette_halfway_" + std::to_string(world_size()) + ".bin";
+  couette_run_serial one(p, plan);
+  REQUIRE(one.shear_steps == 400);
+  one.save(settled);
+  one.advance();
+  auto check_same = [](const scenes::couette_results& a, const scenes::couette_results& b) {
+    auto rel = [](double x, double y) { return std::abs(x - y) / std::max(std::abs(y), 1e-12); };
+    CHECK(a.samples == b.samples);
+    CHECK(rel(a.wall_shear_stress.value, b.wall_shear_stress.value) < 1e-7);
+    CHECK(rel(a.wall_normal_stress.value, b.wall_normal_stress.value) < 1e-7);
+    CHECK(rel(a.fixed_wall_shear_stress.value, b.fixed_wall_shear_stress.value) < 1e-7);
+    CHECK(rel(a.bed_height.value, b.bed_height.value) < 1e-7);
+    CHECK(rel(a.bed_top.value, b.bed_top.value) < 1e-7);
+    CHECK(rel(a.order_parameter.value, b.order_parameter.value) < 1e-7);
+    REQUIRE(a.nu.size() == b.nu.size());
+    for (std::size_t k = 0; k < a.nu.size(); ++k) {
+      CHECK(rel(a.nu[k], b.nu[k]) < 1e-7);
+      // an empty bin has no v_x and one without contacts no order parameter (NaN in both)
+      if (std::isnan(b.vx[k])) CHECK(std::isnan(a.vx[k]));
+      else CHECK(std::abs(a.vx[k] - b.vx[k]) < 1e-9);  // absolute: a bin's mean v_x can be ~0
+      if (std::isnan(b.op[k])) CHECK(std::isnan(a.op[k]));
+      else CHECK(rel(a.op[k], b.op[k]) < 1e-7);
+    }
+  };
+  const auto r1 = one.sampler.results();
+  CHECK(r1.samples == 20);
+  CHECK(r1.order_parameter.value > 0.01);  // enduring contacts were counted
+  CHECK(r1.wall_shear_stress.value > 0);
+  couette_run_mpi many(p, plan, settled);
+  many.advance();
+  check_same(many.sampler.results(), r1);
+  REQUIRE(many.series.shear.size() == one.series.shear.size());
+  for (std::size_t k = 0; k < one.series.shear.size(); ++k)
+    CHECK(std::abs(many.series.shear[k] - one.series.shear[k]) <= 1e-7 * std::abs(one.series.shear[k]));
+  CHECK(many.particle_count() == one.sim.parts.size());
+  CHECK(many.ranks() == world_size());
+  {
+    couette_run_mpi first(p, half, settled);
+    first.advance();
+    first.save(halfway);
+  }
+  couette_run_mpi resumed(p, plan, halfway);
+  resumed.advance();
+  check_same(resumed.sampler.results(), r1);
+  many.sim.domain.barrier();
+  std::remove(settled.c_str());
+  if (world_rank() == 0) std::remove(halfway.c_str());
 }
 
 TEST_CASE("slab domain: refuses what it does not support, with the reason") {

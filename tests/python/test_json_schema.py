@@ -171,10 +171,10 @@ def test_output_matches_the_documented_schema(examples_dir, tmp_path, prog):
     seen = set()
     runs = [([], extra) for extra in RUNS[prog]]
     # Keys printed only by a run over MPI ranks ("mpi"): in an MPI build (RHEODEM_MPIRUN, set by
-    # CMake) homogeneous_shear runs on 2 ranks too; without MPI they cannot appear.
+    # CMake) the two shear examples run on 2 ranks too; without MPI they cannot appear.
     mpirun = os.environ.get("RHEODEM_MPIRUN")
     mpi_only = {k for k, (_, when) in table.items() if "MPI ranks" in when}
-    if prog == "homogeneous_shear" and mpirun:
+    if prog in ("homogeneous_shear", "couette_slice") and mpirun:
         runs.append(([mpirun, "--oversubscribe", "-np", "2"], []))
     elif not mpirun:
         table = {k: v for k, v in table.items() if k not in mpi_only}

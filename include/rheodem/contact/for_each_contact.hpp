@@ -67,7 +67,7 @@ void for_each_wall_contact(const Sim& s, F&& f) {
   using Law = typename Sim::law_type;
   if constexpr (Sim::n_walls > 0) {
     const auto& p = s.parts;
-    for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t i = 0; i < p.n_owned(); ++i)  // ghosts meet the walls on their own ranks
       for (std::size_t w = 0; w < Sim::n_walls; ++w) {
         const auto& wall = s.walls[w];
         const double ai = p.radius[i], delta = ai - wall.gap(p.position[i]);
@@ -113,7 +113,7 @@ void for_each_sampled_wall_contact(const Sim& s, F&& f) {
   if constexpr (Sim::n_walls > 0) {
     if (s.wall_samples.size() != s.parts.size())
       throw configuration_error("wall contact samples do not match the particles: sample with advance<true>() or refresh_samples()");
-    for (std::size_t i = 0; i < s.parts.size(); ++i)
+    for (std::size_t i = 0; i < s.parts.n_owned(); ++i)  // a ghost's row is its owner's to fill
       for (std::size_t w = 0; w < Sim::n_walls; ++w) {
         const auto& smp = s.wall_samples[i][w];
         if (sample_interacts(smp)) f(i, w, smp);

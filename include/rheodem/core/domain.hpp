@@ -8,6 +8,7 @@
 #pragma once
 
 #include <concepts>
+#include <cstddef>
 
 namespace rheodem {
 
@@ -16,6 +17,8 @@ struct single_domain {
   static constexpr bool any(bool b) noexcept { return b; }
   static constexpr double max(double x) noexcept { return x; }
   static constexpr double sum(double x) noexcept { return x; }
+  /// Element-wise sums over processes, in place: nothing to add for one.
+  static constexpr void sum_in_place(double*, std::size_t) noexcept {}
 };
 
 /// What every domain provides (a distributed one also provides the hooks named in

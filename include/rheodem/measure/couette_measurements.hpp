@@ -21,6 +21,11 @@
 // couette_series keeps the moving wall's stresses as block means from the start of the shear,
 // warm-up included (Fig. 3.3: the start-up transient and the plateau).
 // Slab volumes come from measure/slabs.hpp, the enduring test from measure/order_parameter.hpp.
+//
+// Over MPI ranks (parallel/slab_domain.hpp) each rank counts its owned particles and, for a
+// contact with a ghost, half of it (its owner across counts the other half), and every sample's
+// sums are reduced over the ranks before they are accumulated: every rank holds the whole
+// system's measurements, the same ones a single process has, to round-off.
 #pragma once
 
 #include <algorithm>
@@ -33,6 +38,7 @@
 
 #include "rheodem/boundary/couette_slice.hpp"
 #include "rheodem/contact/for_each_contact.hpp"
+#include "rheodem/core/domain.hpp"
 #include "rheodem/core/error.hpp"
 #include "rheodem/core/particles.hpp"
 #include "rheodem/measure/block_average.hpp"
@@ -44,7 +50,8 @@ namespace rheodem::scenes {
 
 namespace detail {
 /// Exact sphere volumes in `bins` slabs of width w from 0 along `axis` (not periodic: the
-/// slice's y and z are walled), accumulated into `vol` (bins clamped at the ends).
+/// slice's y and z are walled), accumulated into `vol` (bins clamped at the ends); this
+/// process's owned particles.
 inline void deposit_volume(const particles& p, int axis, double w, std::vector<double>& vol) {
   measure::slabs sl;
   sl.axis = axis;
@@ -52,20 +59,24 @@ inline void deposit_volume(const particles& p, int axis, double w, std::vector<d
   sl.lo = 0;
   sl.hi = w * static_cast<double>(vol.size());
   sl.periodic = false;
-  for (std::size_t i = 0; i < p.size(); ++i) sl.add_sphere_volume(p.position[i][axis], p.radius[i], vol);
+  for (std::size_t i = 0; i < p.n_owned(); ++i) sl.add_sphere_volume(p.position[i][axis], p.radius[i], vol);
 }
 }  // namespace detail
 
 /// Bed height (see the header comment): highest z with ν(z) ≥ threshold, interpolated; if no
 /// slab reaches the threshold (a fluidised bed), the top of the highest particle.
-/// `scratch` is reused between calls (no allocation once sized).
-inline double bed_height(const particles& p, double area, double threshold, double dz,
-                         std::vector<double>& scratch) {
+/// `scratch` is reused between calls (no allocation once sized). Over MPI ranks (`dom`), of the
+/// whole system, on every rank (a collective).
+template <class Domain = single_domain>
+double bed_height(const particles& p, double area, double threshold, double dz, std::vector<double>& scratch,
+                  const Domain& dom = {}) {
   double top = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z + p.radius[i]);
+  for (std::size_t i = 0; i < p.n_owned(); ++i) top = std::max(top, p.position[i].z + p.radius[i]);
+  top = dom.max(top);
   const std::size_t nb = static_cast<std::size_t>(std::ceil(top / dz)) + 1;
   scratch.assign(nb, 0.0);
   detail::deposit_volume(p, 2, dz, scratch);
+  dom.sum_in_place(scratch.data(), nb);
   const double inv = 1.0 / (area * dz);
   for (std::size_t b = nb; b-- > 0;) {
     const double nu_b = scratch[b] * inv;
@@ -78,9 +89,10 @@ inline double bed_height(const particles& p, double area, double threshold, doub
 
 /// The height H of the wall area L_x H that the wall stresses are divided by: L_z in the closed
 /// gap, the measured bed height in the open-top slice (shared by couette_sampler and couette_series).
-inline double stress_height(const boundary::couette_slice& g, const particles& p, double threshold, double dz,
-                            std::vector<double>& scratch) {
-  return g.closed() ? g.length_z : bed_height(p, g.length_x * g.gap, threshold, dz, scratch);
+template <class Domain = single_domain>
+double stress_height(const boundary::couette_slice& g, const particles& p, double threshold, double dz,
+                     std::vector<double>& scratch, const Domain& dom = {}) {
+  return g.closed() ? g.length_z : bed_height(p, g.length_x * g.gap, threshold, dz, scratch, dom);
 }
 
 struct couette_results {
@@ -121,11 +133,15 @@ public:
   void sample(const Sys& s) {
     static_assert(Sys::record::tracked, "the order parameter needs contact ages (scene_features::track_age)");
     const auto& p = s.parts;
+    const auto& dom = s.domain;
+    constexpr bool distributed = Sys::domain_type::distributed;
     // closed gap: the height is the periodic length L_z
-    const double H = stress_height(geometry, p, bed_threshold, bed_bin, scratch_);
+    const double H = stress_height(geometry, p, bed_threshold, bed_bin, scratch_, dom);
     double top = fixed_height;
-    if (fixed_height <= 0)
-      for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z + p.radius[i]);
+    if (fixed_height <= 0) {
+      for (std::size_t i = 0; i < p.n_owned(); ++i) top = std::max(top, p.position[i].z + p.radius[i]);
+      top = dom.max(top);
+    }
     height.push_back(H);
     bed_top.push_back(top);
     if (force_steps > 0) {
@@ -144,25 +160,51 @@ public:
     const std::size_t nb = volume.size();
     scratch_.assign(nb, 0.0);
     detail::deposit_volume(p, 1, bin_width, scratch_);
+    dom.sum_in_place(scratch_.data(), nb);
     for (std::size_t b = 0; b < nb; ++b) {
       volume[b] += scratch_[b];
       volume_norm[b] += geometry.length_x * bin_width * H;
     }
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    // One process adds straight into the accumulators; over several ranks this sample's partial
+    // sums (v_x, counts, contacts; then Z and Z_s) are reduced first (one rank keeps the digits
+    // of the build without MPI).
+    bool split = false;
+    if constexpr (distributed) split = dom.ranks() > 1;
+    if (split) local_.assign(4 * nb + 2, 0.0);
+    double* vx = split ? local_.data() : vx_sum.data();
+    double* n_in = split ? local_.data() + nb : count.data();
+    double* z_in = split ? local_.data() + 2 * nb : z_all.data();
+    double* zs_in = split ? local_.data() + 3 * nb : z_enduring.data();
+    for (std::size_t i = 0; i < p.n_owned(); ++i) {
       const auto b = bin_of(p.position[i].y);
-      vx_sum[b] += p.velocity[i].x;
-      count[b] += 1;
+      vx[b] += p.velocity[i].x;
+      n_in[b] += 1;
     }
     double zs = 0, za = 0;
     const double age_threshold = measure::enduring_threshold(t_star, s.dt);
-    // the contacts of the last step, whose records carry the ages
+    const std::size_t owned = p.n_owned();
+    // the contacts of the last step, whose records carry the ages; one with a ghost counts half
     contact::for_each_touching_record(s, [&](std::size_t i, std::size_t j, std::size_t, const auto& rec) {
       const auto b = bin_of(0.5 * (p.position[i].y + p.position[j].y));  // y is not periodic
       const bool enduring = measure::is_enduring(rec, age_threshold);
-      z_all[b] += 1;
-      za += 1;
-      if (enduring) { z_enduring[b] += 1; zs += 1; }
+      const double w = j < owned ? 1.0 : 0.5;
+      z_in[b] += w;
+      za += w;
+      if (enduring) { zs_in[b] += w; zs += w; }
     });
+    if (split) {
+      local_[4 * nb] = za;
+      local_[4 * nb + 1] = zs;
+      dom.sum_in_place(local_.data(), local_.size());
+      for (std::size_t b = 0; b < nb; ++b) {
+        vx_sum[b] += vx[b];
+        count[b] += n_in[b];
+        z_all[b] += z_in[b];
+        z_enduring[b] += zs_in[b];
+      }
+      za = local_[4 * nb];
+      zs = local_[4 * nb + 1];
+    }
     contacts.push_back(za);
     enduring_contacts.push_back(zs);
   }
@@ -235,6 +277,7 @@ private:
     return static_cast<std::size_t>(std::clamp<long>(b, 0, static_cast<long>(volume.size()) - 1));
   }
   std::vector<double> scratch_;
+  std::vector<double> local_;  // one sample's partial sums over MPI ranks
 };
 
 /// The moving wall's stresses as a time series over the whole shear, warm-up included: the
@@ -258,7 +301,7 @@ public:
     force_sum += s.wall_force[cs::moving_wall];
     ++steps;
     if (steps % block_steps != 0) return;
-    const double H = stress_height(geometry, s.parts, bed_threshold, bed_bin, scratch_);
+    const double H = stress_height(geometry, s.parts, bed_threshold, bed_bin, scratch_, s.domain);
     const auto m = geometry.stress(cs::moving_wall, (1.0 / static_cast<double>(block_steps)) * force_sum, H);
     time.push_back(static_cast<double>(steps) * dt);
     shear.push_back(m.shear);

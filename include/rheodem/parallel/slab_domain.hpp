@@ -32,20 +32,14 @@
 // Communication is one all-to-all per rebuild (migration, ghosts) and per step (ghost refresh):
 // simple and exact for any rank count and any slab thickness (a slab thinner than a cutoff
 // receives ghosts from beyond its neighbours), O(P) messages per rank; a neighbour-only exchange
-// is the next step for many ranks. Not yet supported (refused with an error): integrators with
-// per-particle state or separate step velocities (Gear, leapfrog), walls (their per-particle
-// records do not migrate yet), slabs along x with sliding images, periodic axes narrower than two
-// cutoffs, checkpoints.
+// is the next step for many ranks.
+//  * Walls (the Couette slice): every rank applies every wall to its owned particles; a particle's
+//    wall records are rows of its own arrays and migrate with it; the wall forces are summed over
+//    the ranks each step, so every rank holds the total force on each wall.
+// Not yet supported (refused with an error): integrators with per-particle state or separate
+// step velocities (Gear, leapfrog), slabs along x with sliding images, periodic axes narrower
+// than two cutoffs.
 #pragma once
-
-// Only MPI's C interface is used: skip the deprecated C++ bindings, which warn under -Wextra.
-#ifndef OMPI_SKIP_MPICXX
-#define OMPI_SKIP_MPICXX 1
-#endif
-#ifndef MPICH_SKIP_MPICXX
-#define MPICH_SKIP_MPICXX 1
-#endif
-#include <mpi.h>
 
 #include <algorithm>
 #include <cmath>
@@ -58,7 +52,7 @@
 #include "rheodem/core/error.hpp"
 #include "rheodem/core/particles.hpp"
 #include "rheodem/neighbor/pair_history.hpp"
-#include "rheodem/parallel/mpi_exchange.hpp"
+#include "rheodem/parallel/mpi_exchange.hpp"  // <mpi.h>, C interface only
 
 namespace rheodem::parallel {
 
@@ -152,9 +146,28 @@ public:
       if (e.record.touching && std::binary_search(owned.begin(), owned.end(), e.id_a)) put(out[root], e);
     const std::vector<char> in = all_to_all(comm_, out);
     particles all = gather_particles(s.parts, comm_, root);
+    // The wall records, by id (the gathered particles are sorted by id).
+    using wall_row = typename decltype(s.wall_records)::value_type;
+    std::vector<std::pair<std::uint32_t, wall_row>> rows;
+    if constexpr (Sim::n_walls > 0) {
+      std::vector<std::vector<char>> w_out(P);
+      for (std::size_t i = 0; i < s.parts.n_owned(); ++i) {
+        put(w_out[root], s.parts.id[i]);
+        put(w_out[root], i < s.wall_records.size() ? s.wall_records[i] : wall_row{});  // none before the first rebuild
+      }
+      const std::vector<char> w_in = all_to_all(comm_, w_out);
+      for (std::size_t at = 0; at < w_in.size();) {
+        const auto id = take<std::uint32_t>(w_in.data(), at);
+        rows.emplace_back(id, take<wall_row>(w_in.data(), at));
+      }
+      std::sort(rows.begin(), rows.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    }
     Serial one;
     if (rank() != root) return one;
     one.parts = std::move(all);
+    for (const auto& r : rows) one.wall_records.push_back(r.second);
+    one.walls = s.walls;
+    one.wall_force = s.wall_force;
     one.box = s.box;
     one.contact = s.contact;
     one.gravity = s.gravity;
@@ -202,10 +215,12 @@ public:
     p.ghosts = 0;
   }
 
-  /// Send the particles that left this rank's slab, each with its contacts' records, and take in
-  /// those that arrive. The first call only keeps this rank's share of a replicated set-up.
-  template <class Box, class Record, class Integrator>
-  void migrate(particles& p, const Box& box, neighbor::pair_history_table<Record>& table, const Integrator& integ) {
+  /// Send the particles that left this rank's slab, each with its contacts' records and its rows
+  /// of `extra` (per-particle arrays parallel to the particles, e.g. the wall records), and take
+  /// in those that arrive. The first call only keeps this rank's share of a replicated set-up.
+  template <class Box, class Record, class Integrator, class... Extra>
+  void migrate(particles& p, const Box& box, neighbor::pair_history_table<Record>& table, const Integrator& integ,
+               std::vector<Extra>&... extra) {
     if (ranks() > 1) check_integrator(integ);  // one rank has no ghosts and keeps every array in order
     if constexpr (Box::tilted_images)
       if (axis_ == 0)
@@ -214,8 +229,13 @@ public:
     const std::size_t n = p.size();
     std::vector<int> dest(n);
     for (std::size_t i = 0; i < n; ++i) dest[i] = owner(box, p.position[i][axis_]);
+    auto keep_mine = [&] {
+      auto mine = [&](std::size_t i) { return dest[i] == me; };
+      keep_if(p, mine);
+      (keep_rows(extra, mine), ...);
+    };
     if (replicated_) {  // every rank holds everything: keep mine, nothing to send
-      keep_if(p, [&](std::size_t i) { return dest[i] == me; });
+      keep_mine();
       replicated_ = false;
       return;
     }
@@ -234,6 +254,7 @@ public:
     for (std::size_t i = 0; i < n; ++i)
       if (dest[i] != me) {
         p.for_each_array([&](const auto& a) { put(parts_out[dest[i]], a[i]); });
+        (put(parts_out[dest[i]], extra[i]), ...);
         ++n_parts[dest[i]];
       }
     for (const auto& e : table.entries()) {
@@ -252,16 +273,18 @@ public:
     stats_.migrations += moving.size();
     std::vector<int> from;
     const std::vector<char> in = exchange(out, &from);
-    keep_if(p, [&](std::size_t i) { return dest[i] == me; });
+    keep_mine();
     std::vector<neighbor::keyed_record<Record>> arrived;
     for (int r = 0; r < P; ++r) {
       std::size_t at = static_cast<std::size_t>(from[r]);
       const auto np = take<std::uint32_t>(in.data(), at);
-      for (std::uint32_t k = 0; k < np; ++k)
+      for (std::uint32_t k = 0; k < np; ++k) {
         p.for_each_array([&](auto& a) {
           using T = typename std::decay_t<decltype(a)>::value_type;
           a.push_back(take<T>(in.data(), at));
         });
+        (extra.push_back(take<Extra>(in.data(), at)), ...);
+      }
       const auto nr = take<std::uint32_t>(in.data(), at);
       for (std::uint32_t k = 0; k < nr; ++k) arrived.push_back(take<neighbor::keyed_record<Record>>(in.data(), at));
     }
@@ -362,6 +385,13 @@ private:
     if (arrays > 0)
       throw configuration_error(std::string("slab_domain: the integrator ") + Integrator::name +
                                 " keeps per-particle state, which does not migrate yet");
+  }
+  template <class T, class Keep>
+  static void keep_rows(std::vector<T>& a, Keep&& keep) {
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (keep(i)) a[w++] = a[i];
+    a.resize(w);
   }
   template <class Keep>
   static void keep_if(particles& p, Keep&& keep) {

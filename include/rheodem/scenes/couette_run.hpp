@@ -9,6 +9,11 @@
 //   scenes::couette_run<scenes::couette_system> r(params, plan, &std::cerr);   // built and settled
 //   r.advance();                                      // or r.advance(hook): hook(r) after each step
 //   io::json_writer j(std::cout);  r.write_json(j);
+//
+// Over MPI ranks (couette_system_on<parallel::slab_domain>): every rank builds and settles the same
+// bed (the set-up is seeded) and keeps its slab; the measurements are reduced over the ranks, so
+// each rank holds the whole report (write it from one); a checkpoint is one single-process file,
+// written by rank 0, that resumes on any number of ranks (as scenes/shear_run.hpp's).
 #pragma once
 
 #include <algorithm>
@@ -43,12 +48,17 @@ struct rheodem::field_list<rheodem::scenes::couette_series> {
 
 namespace rheodem::scenes {
 
-/// The open-top slice: moving and fixed y-walls, the floor, gravity along −z.
-using couette_system = simulation<contact::linear_spring_dashpot, boundary::couette_box, integrate::velocity_verlet,
-                                  features<scene_features{.walls = 3, .gravity = true}>>;
+/// The open-top slice: moving and fixed y-walls, the floor, gravity along −z; on the process
+/// layout Domain (core/domain.hpp).
+template <class Domain = single_domain>
+using couette_system_on = simulation<contact::linear_spring_dashpot, boundary::couette_box, integrate::velocity_verlet,
+                                     features<scene_features{.walls = 3, .gravity = true}>, Domain>;
 /// The closed gap (params.closed): two y-walls, x and z periodic, no gravity.
-using closed_gap_system = simulation<contact::linear_spring_dashpot, boundary::closed_gap_box,
-                                     integrate::velocity_verlet, features<scene_features{.walls = 2}>>;
+template <class Domain = single_domain>
+using closed_gap_system_on = simulation<contact::linear_spring_dashpot, boundary::closed_gap_box,
+                                        integrate::velocity_verlet, features<scene_features{.walls = 2}>, Domain>;
+using couette_system = couette_system_on<>;
+using closed_gap_system = closed_gap_system_on<>;
 
 /// k_n from k* = k_n/(ρ_s d³ G²) with ρ_s = 6/π (unit diameter and mass): the shear-rate scaling.
 inline double couette_kn_of_kstar(double kstar, double shear_rate) {
@@ -98,6 +108,7 @@ public:
       : params_(p), plan_(plan) {
     p.validate();
     plan.validate();
+    lay_out();
     packing_report pr;
     geometry = setup_couette_slice(sim, p, &pr);
     if (log)
@@ -124,8 +135,10 @@ public:
       : params_(p), plan_(plan) {
     p.validate();
     plan.validate();
+    lay_out();
     io::checkpoint_extras x;
     io::load_checkpoint(checkpoint_file, sim, x);
+    if constexpr (distributed) sim.domain.distribute_loaded(sim);  // every rank read it all
     const auto saved = x.get<couette_slice_params>("params");
     check("nu0", saved.nu0, p.nu0);
     check("mu", saved.mu, p.mu);
@@ -174,16 +187,42 @@ public:
   }
 
   /// Save the whole run: simulation, geometry, sampler state, counters and the scene parameters.
+  /// Over several ranks the system is gathered on rank 0 into a single-process simulation, which
+  /// rank 0 writes (every rank holds the same measurements); every rank must call it.
   void save(const std::string& file) const {
-    io::save_checkpoint(file, sim, io::named("params", params_), io::named("geometry", geometry),
-                        io::named("settle", settle), io::named("shear_step", shear_step), io::named("sampler", sampler),
-                        io::named("series", series));
+    const auto write = [&](const auto& s) {
+      io::save_checkpoint(file, s, io::named("params", params_), io::named("geometry", geometry),
+                          io::named("settle", settle), io::named("shear_step", shear_step),
+                          io::named("sampler", sampler), io::named("series", series));
+    };
+    if constexpr (distributed) {
+      if (ranks() > 1) {
+        using serial_t = simulation<typename System::law_type, typename System::boundary_type,
+                                    typename System::integrator_type, typename System::features_type>;
+        const serial_t one = sim.domain.template gather_simulation<serial_t>(sim);
+        if (sim.domain.rank() == 0) write(one);
+        sim.domain.barrier();  // the file is complete when save() returns on any rank
+        return;
+      }
+    }
+    write(sim);
   }
 
-  /// The report: the keys of `couette_slice --json`, in its order (docs/output.md).
+  /// Particles in the whole system (over every rank; a collective there).
+  std::size_t particle_count() const {
+    return static_cast<std::size_t>(sim.domain.sum(static_cast<double>(sim.parts.n_owned())));
+  }
+  /// Processes the run is spread over (1 without MPI).
+  int ranks() const noexcept {
+    if constexpr (distributed) return sim.domain.ranks();
+    else return 1;
+  }
+
+  /// The report: the keys of `couette_slice --json`, in its order (docs/output.md). Over MPI
+  /// ranks every rank must call it (the particle count is a reduction); write it from one.
   void write_json(io::json_writer& j) const {
     const auto r = sampler.results();
-    const std::size_t n = sim.parts.size();
+    const std::size_t n = particle_count();
     const auto measured = [&j](const char* key, const std::string& err_key, const measure::estimate& m) {
       j.value(key, m.value).value(err_key, m.error);
     };
@@ -201,6 +240,7 @@ public:
     j.begin_object("series").array("t", series.time).array("wall_shear_stress", series.shear)
         .array("wall_normal_stress", series.normal).end_object();
     j.value("n_particles", n)
+        .value("ranks", ranks())
         .value("steps", static_cast<long long>(shear_step))
         .value("settle_steps", static_cast<long long>(settle.steps))
         .value("samples", r.samples)
@@ -217,12 +257,22 @@ public:
     contact_object("wall_contact", sim.walls[boundary::couette_slice::moving_wall].params);
     if constexpr (System::n_walls == boundary::couette_slice::wall_count)
       contact_object("floor_contact", sim.walls[boundary::couette_slice::floor_wall].params);
-    j.value("skin", sim.nlist.skin).value("length_x", geometry.length_x).value("gap", geometry.gap).end_object();
+    j.value("skin", sim.nlist.skin).value("length_x", geometry.length_x).value("gap", geometry.gap);
+    if constexpr (distributed)
+      if (ranks() > 1) detail::write_mpi_statistics(j, sim, n, shear_step);
+    j.end_object();
   }
 
 private:
+  static constexpr bool distributed = System::domain_type::distributed;
   couette_slice_params params_;
   couette_run_plan plan_;
+
+  /// Over MPI ranks: slabs along x, the periodic direction. They hold equal shares of the bed
+  /// (slabs along z would leave the ranks above the bed empty) and every rank meets both side walls.
+  void lay_out() {
+    if constexpr (distributed) sim.domain = typename System::domain_type(sim.domain.communicator(), 0);
+  }
 
   void count_steps() {
     shear_steps = static_cast<std::uint64_t>(std::llround(plan_.time / sim.dt));

@@ -92,11 +92,18 @@ inline boundary::couette_slice couette_geometry(const couette_slice_params& p) {
   return g;
 }
 
-/// Translational kinetic energy Σ m v²/2 (lab frame: the walls are at rest while settling).
+/// Translational kinetic energy Σ m v²/2 (lab frame: the walls are at rest while settling) of the
+/// particles this process owns (all of them on one process; ghosts are their owners' to count).
 inline double translational_kinetic_energy(const particles& p) {
   double k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) k += 0.5 * p.mass[i] * norm2(p.velocity[i]);
+  for (std::size_t i = 0; i < p.n_owned(); ++i) k += 0.5 * p.mass[i] * norm2(p.velocity[i]);
   return k;
+}
+
+/// The same per particle over the whole system (every MPI rank gets it; a collective there).
+template <class Sys>
+double kinetic_energy_per_particle(const Sys& s) {
+  return s.domain.sum(translational_kinetic_energy(s.parts)) / s.domain.sum(static_cast<double>(s.parts.n_owned()));
 }
 
 /// Build (but do not initialize) the scene: packing, contact and wall parameters, gravity, dt.
@@ -158,14 +165,13 @@ struct settle_report {
 template <class Sys>
 settle_report settle_couette_slice(Sys& s, const couette_slice_params& p) {
   if (!s.initialized()) s.initialize();
-  const double n = static_cast<double>(s.parts.size());
   const double t_begin = s.time;
   settle_report r;
   while (true) {
     for (int k = 0; k < 100; ++k) s.advance();
     r.steps += 100;
     r.time = s.time - t_begin;
-    r.kinetic_energy = translational_kinetic_energy(s.parts) / n;
+    r.kinetic_energy = kinetic_energy_per_particle(s);
     if (r.time >= p.settle_min_time && r.kinetic_energy < p.settle_kinetic) return r;
     if (r.time > p.settle_max_time) {
       rheodem::detail::message_builder os;
@@ -205,7 +211,7 @@ settle_report compress_closed_gap(Sys& s, const boundary::couette_slice& g, cons
   s.contact.mu = mu;
   for (std::size_t w = 0; w < Sys::n_walls; ++w) s.walls[w].params.mu = mu_w[w];
   r.time = s.time - t_begin;
-  r.kinetic_energy = translational_kinetic_energy(s.parts) / static_cast<double>(s.parts.size());
+  r.kinetic_energy = kinetic_energy_per_particle(s);
   return r;
 }
 

@@ -91,6 +91,25 @@ struct require_same_parameters {
   }
 };
 
+namespace detail {
+/// The "mpi" object of a run's report over several ranks: the ghost share, the time in exchanges
+/// (the slowest rank's), the bytes per step (docs/scaling.md). A collective; instantiated for a
+/// distributed domain only.
+template <class Sim>
+void write_mpi_statistics(io::json_writer& j, const Sim& sim, std::size_t n_particles, std::uint64_t steps) {
+  const auto& st = sim.domain.statistics();
+  const double ghosts = sim.domain.sum(static_cast<double>(sim.parts.ghosts));
+  const double bytes = sim.domain.sum(static_cast<double>(st.refresh_bytes + st.rebuild_bytes));
+  j.begin_object("mpi")
+      .value("slab_axis", sim.domain.axis())
+      .value("ghost_fraction", ghosts / static_cast<double>(n_particles))
+      .value("comm_seconds", sim.domain.max(st.comm_seconds))
+      .value("bytes_per_step", bytes / static_cast<double>(std::max<std::uint64_t>(steps, 1)))
+      .value("migrations", sim.domain.sum(static_cast<double>(st.migrations)))
+      .end_object();
+}
+}  // namespace detail
+
 template <class Law, class Integrator, class Domain = single_domain>
 class shear_run {
 public:
@@ -232,26 +251,12 @@ public:
     if constexpr (Domain::distributed) {
       // Over ranks: the ghost share, the time in exchanges (the slowest rank's) and the bytes per
       // step (docs/scaling.md). On one rank the report is the single process's.
-      if (ranks() > 1) write_mpi_statistics(j, n_particles);
+      if (ranks() > 1) detail::write_mpi_statistics(j, sim, n_particles, total_steps());
     }
     j.value("wall_seconds", stepping_seconds).value("particle_steps_per_second", pss).end_object();
   }
 
 private:
-  /// Over several ranks (called for a distributed domain only, so only it instantiates this).
-  void write_mpi_statistics(io::json_writer& j, std::size_t n_particles) const {
-    const auto& st = sim.domain.statistics();
-    const double ghosts = sim.domain.sum(static_cast<double>(sim.parts.ghosts));
-    const double bytes = sim.domain.sum(static_cast<double>(st.refresh_bytes + st.rebuild_bytes));
-    j.begin_object("mpi")
-        .value("slab_axis", sim.domain.axis())
-        .value("ghost_fraction", ghosts / static_cast<double>(n_particles))
-        .value("comm_seconds", sim.domain.max(st.comm_seconds))
-        .value("bytes_per_step", bytes / static_cast<double>(std::max<std::uint64_t>(total_steps(), 1)))
-        .value("migrations", sim.domain.sum(static_cast<double>(st.migrations)))
-        .end_object();
-  }
-
   shear_run_options opt_;
   homogeneous_shear_params scene_;  // the checkpoint's scene when resumed
 

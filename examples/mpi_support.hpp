@@ -1,0 +1,48 @@
+// examples/mpi_support.hpp — what the example programs need to run under mpirun.
+//
+// Built with -DRHEODEM_MPI=ON, a program runs its scene over the ranks of MPI_COMM_WORLD in slabs
+// (parallel/slab_domain.hpp); without it the same names give one process and need no MPI.
+#pragma once
+
+#include <cstdlib>
+
+#include "rheodem/core/domain.hpp"
+#ifdef RHEODEM_MPI
+#include "rheodem/parallel/slab_domain.hpp"
+#endif
+
+namespace examples_mpi {
+
+#ifdef RHEODEM_MPI
+using domain_t = rheodem::parallel::slab_domain;
+/// MPI for the whole program: started first, finalized at exit (also after a usage error).
+/// Returns this process's rank.
+inline int start_mpi(int& argc, char**& argv) {
+  MPI_Init(&argc, &argv);
+  std::atexit([] {
+    int done = 0;
+    MPI_Finalized(&done);
+    if (!done) MPI_Finalize();
+  });
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+inline int world_ranks() {
+  int p = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &p);
+  return p;
+}
+/// After an error on one rank: a rank that stops alone would leave the others waiting in a collective.
+[[noreturn]] inline void abort_all() {
+  MPI_Abort(MPI_COMM_WORLD, 1);
+  std::exit(1);
+}
+#else
+using domain_t = rheodem::single_domain;
+inline int start_mpi(int&, char**&) { return 0; }
+inline int world_ranks() { return 1; }
+[[noreturn]] inline void abort_all() { std::exit(1); }
+#endif
+
+}  // namespace examples_mpi
