@@ -6,9 +6,12 @@ foreach(src ${example_sources})
   target_link_libraries(${name} PRIVATE rheodem::rheodem rheodem_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
-# With RHEODEM_MPI the homogeneous-shear (slabs along z) and Couette-slice (slabs along x)
-# examples run under mpirun; one rank gives the digits of the build without MPI.
+# With RHEODEM_MPI every example runs under mpirun: homogeneous_shear (slabs along z) and
+# couette_slice (slabs along x) over the ranks, one rank giving the digits of the build without
+# MPI; the others (two particles, the closures) on rank 0 alone (examples/mpi_support.hpp).
 if(RHEODEM_MPI)
-  target_link_libraries(homogeneous_shear PRIVATE rheodem::mpi)
-  target_link_libraries(couette_slice PRIVATE rheodem::mpi)
+  foreach(src ${example_sources})
+    get_filename_component(name ${src} NAME_WE)
+    target_link_libraries(${name} PRIVATE rheodem::mpi)
+  endforeach()
 endif()

@@ -16,10 +16,12 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "mpi_support.hpp"
 #include "integrator_dispatch.hpp"
 #include "rheodem/scenes/binary_collision_run.hpp"
 
 int main(int argc, char** argv) {
+  if (!examples_mpi::run_on_rank_zero_only(argc, argv)) return 0;  // under mpirun: one run, one report
   using namespace rheodem;
   cli::parser args(argc, argv,
                    "usage: binary_collision [--contact linear|hertz|hertz-mindlin|jkr|rolling] [--e E in (0,1]] "

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "mpi_support.hpp"
 #include "rheodem/closure/closure.hpp"
 #include "rheodem/io/json.hpp"
 
@@ -175,6 +176,7 @@ int run_sweep(const cli_sweep_spec& spec, inputs in, const std::string& csv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!examples_mpi::run_on_rank_zero_only(argc, argv)) return 0;  // under mpirun: one run, one report
   rheodem::cli::parser cli(argc, argv, usage);
   cli.flag("--model").flag("--nu").flag("--e").flag("--mu").flag("--gdot").flag("--op").flag("--pressure");
   cli.flag("--kstar").flag("--alpha-visc").flag("--convention").flag("--sweep").flag("--csv").flag("--temperature");

@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "mpi_support.hpp"
 #include "rheodem/closure/chialvo_fit.hpp"
 #include "rheodem/closure/fit.hpp"
 #include "rheodem/closure/mu_i_fit.hpp"
@@ -307,6 +308,7 @@ int run_mu_i(const rheodem::cli::parser& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!examples_mpi::run_on_rank_zero_only(argc, argv)) return 0;  // under mpirun: one run, one report
   using namespace rheodem;
   cli::parser args(argc, argv,
                    "usage: fit_closures [--model op|op-closure|chialvo|mu-i] --csv FILE[,FILE...] [--json] [chialvo options]\n"

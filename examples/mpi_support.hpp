@@ -1,7 +1,8 @@
 // examples/mpi_support.hpp — what the example programs need to run under mpirun.
 //
 // Built with -DRHEODEM_MPI=ON, a program runs its scene over the ranks of MPI_COMM_WORLD in slabs
-// (parallel/slab_domain.hpp); without it the same names give one process and need no MPI.
+// (parallel/slab_domain.hpp), or, with nothing to decompose, on rank 0 alone; without it the same
+// names give one process and need no MPI.
 #pragma once
 
 #include <cstdlib>
@@ -44,5 +45,9 @@ inline int start_mpi(int&, char**&) { return 0; }
 inline int world_ranks() { return 1; }
 [[noreturn]] inline void abort_all() { std::exit(1); }
 #endif
+
+/// For the programs with nothing to decompose (two particles, the closures): under mpirun rank 0
+/// runs and prints, the other ranks stop at once. True on the rank that runs (always without MPI).
+inline bool run_on_rank_zero_only(int& argc, char**& argv) { return start_mpi(argc, argv) == 0; }
 
 }  // namespace examples_mpi

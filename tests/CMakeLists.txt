@@ -42,6 +42,11 @@ if(RHEODEM_MPI)
                                              $<TARGET_FILE:homogeneous_shear>)
     set_tests_properties(mpi_cli_checkpoint PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT
       "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    # the examples with nothing to decompose: one report under mpirun, the plain run's
+    add_test(NAME mpi_cli_single COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/cli_single.sh ${MPIEXEC_PROGRAM}
+                                         ${CMAKE_BINARY_DIR}/examples ${PROJECT_SOURCE_DIR})
+    set_tests_properties(mpi_cli_single PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT
+      "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
     # the Couette example over ranks: its report, and its checkpoint written on 2, resumed on 3 and 1
     add_test(NAME mpi_cli_couette COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/cli_couette.sh ${MPIEXEC_PROGRAM}
                                           $<TARGET_FILE:couette_slice>)
