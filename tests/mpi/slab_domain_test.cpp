@@ -181,6 +181,18 @@ comparison compare(const Serial& one, const Many& many) {
   return c;
 }
 
+/// The tolerances of the header comment: positions, velocities and spins within 1e-8, the same
+/// touching contacts, their springs within 1e-8 and ages within 1e-12.
+void check_same_state(const comparison& c) {
+  CHECK(c.position < 1e-8);
+  CHECK(c.velocity < 1e-8);
+  CHECK(c.omega < 1e-8);
+  CHECK(c.missing_contacts == 0);
+  CHECK(c.extra_contacts == 0);
+  CHECK(c.ut < 1e-8);
+  CHECK(c.age < 1e-12);
+}
+
 }  // namespace
 
 TEST_CASE("slab domain: owned particles partition the system, every id once") {
@@ -238,13 +250,7 @@ TEST_CASE("slab domain: sheared across the Lees-Edwards boundary, any rank count
         many.advance();
       }
       const comparison c = compare(one, many);
-      CHECK(c.position < 1e-8);
-      CHECK(c.velocity < 1e-8);
-      CHECK(c.omega < 1e-8);
-      CHECK(c.missing_contacts == 0);
-      CHECK(c.extra_contacts == 0);
-      CHECK(c.ut < 1e-8);
-      CHECK(c.age < 1e-12);
+      check_same_state(c);
       if (world_rank() == 0) MESSAGE("ranks " << world_size() << " axis " << axis << ": max |dx| " << c.position);
     }
 }
@@ -282,12 +288,7 @@ TEST_CASE("slab domain: contact history travels with migrating particles") {
     CHECK(records > 2 * migrated);  // each with its contacts (Z ≈ 4 here)
   }
   const comparison c = compare(one, many);
-  CHECK(c.position < 1e-8);
-  CHECK(c.velocity < 1e-8);
-  CHECK(c.missing_contacts == 0);
-  CHECK(c.extra_contacts == 0);
-  CHECK(c.ut < 1e-8);
-  CHECK(c.age < 1e-12);
+  check_same_state(c);
   if (world_rank() == 0) MESSAGE("ranks " << world_size() << ": migrations " << migrated << " (drift alone: " << expected << "), records " << records << ", max |dx| " << c.position);
 }
 
@@ -569,13 +570,7 @@ TEST_CASE("slab domain: the walled Couette slice with gravity, slabs along x, y 
     }
     CHECK(many.domain.sum(static_cast<double>(many.parts.n_owned())) == static_cast<double>(one.parts.size()));
     const comparison c = compare(one, many);
-    CHECK(c.position < 1e-8);
-    CHECK(c.velocity < 1e-8);
-    CHECK(c.omega < 1e-8);
-    CHECK(c.missing_contacts == 0);
-    CHECK(c.extra_contacts == 0);
-    CHECK(c.ut < 1e-8);
-    CHECK(c.age < 1e-12);
+    check_same_state(c);
     CHECK(wall_force_scale > 10);  // the floor carries the bed's weight, ~N m g
     CHECK(wall_force < 1e-8 * wall_force_scale);
     const auto w = compare_walls(one, many);

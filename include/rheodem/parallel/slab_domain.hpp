@@ -328,7 +328,12 @@ public:
           p.for_each_array([&](const auto& a) { put(out[r], a[i]); });
         }
     for (int r = 0; r < P; ++r) stats_.rebuild_bytes += out[r].size();
-    const std::vector<char> in = exchange(out);
+    std::vector<int> from;
+    const std::vector<char> in = exchange(out, &from);
+    // What each rank will send in every refresh until the next rebuild: its ghosts' state.
+    refresh_in_.assign(P, 0);
+    for (int r = 0; r < P; ++r)
+      refresh_in_[r] = (from[r + 1] - from[r]) / static_cast<int>(particle_bytes(p)) * static_cast<int>(refresh_record_bytes);
     std::size_t at = 0, added = 0;
     while (at < in.size()) {
       p.for_each_array([&](auto& a) {
@@ -344,7 +349,10 @@ public:
   void refresh_ghosts(particles& p) {
     const int P = ranks();
     // No ghosts made yet: a one-rank run resumed from a checkpoint steps on its restored list
-    if (send_.size() != static_cast<std::size_t>(P)) send_.assign(P, {});
+    if (send_.size() != static_cast<std::size_t>(P)) {
+      send_.assign(P, {});
+      refresh_in_.assign(P, 0);
+    }
     std::vector<std::vector<char>>& out = refresh_out_;
     out.resize(P);
     for (int r = 0; r < P; ++r) {
@@ -356,7 +364,7 @@ public:
       }
       stats_.refresh_bytes += out[r].size();
     }
-    const std::vector<char> in = exchange(out);
+    const std::vector<char> in = exchange(out, nullptr, &refresh_in_);  // the counts are known
     std::size_t at = 0;
     for (std::size_t g = p.n_owned(); g < p.size(); ++g) {
       p.position[g] = take<vec3>(in.data(), at);
@@ -367,9 +375,17 @@ public:
   }
 
 private:
-  std::vector<char> exchange(const std::vector<std::vector<char>>& out, std::vector<int>* from = nullptr) {
+  static constexpr std::size_t refresh_record_bytes = 3 * sizeof(vec3);  // position, velocity, spin
+  /// Bytes of one particle's arrays in a ghost or migration message.
+  static std::size_t particle_bytes(const particles& p) {
+    std::size_t b = 0;
+    p.for_each_array([&](const auto& a) { b += sizeof(typename std::decay_t<decltype(a)>::value_type); });
+    return b;
+  }
+  std::vector<char> exchange(const std::vector<std::vector<char>>& out, std::vector<int>* from = nullptr,
+                             const std::vector<int>* known = nullptr) {
     const double t0 = MPI_Wtime();
-    std::vector<char> in = all_to_all(comm_, out, from);
+    std::vector<char> in = all_to_all(comm_, out, from, known);
     stats_.comm_seconds += MPI_Wtime() - t0;
     return in;
   }
@@ -410,6 +426,7 @@ private:
   int axis_ = 2;
   bool replicated_ = true;
   std::vector<std::vector<std::uint32_t>> send_;  // per rank: local indices sent as ghosts
+  std::vector<int> refresh_in_;                   // per rank: bytes its refreshes bring here
   std::vector<std::vector<char>> refresh_out_;
   domain_statistics stats_;
 };
