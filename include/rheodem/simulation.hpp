@@ -160,10 +160,12 @@ public:
     lap(&step_timers::rebuild_check);
     if (stale) {
       rebuild();
+      // The new ghosts carry the particle arrays, not the integrator's step velocities.
+      if constexpr (ghost_step_rows) refresh_ghosts();
       lap(&step_timers::neighbour);
       if constexpr (decltype(timers)::enabled) ++timers.rebuilds;
     } else if constexpr (Domain::distributed) {
-      domain.refresh_ghosts(parts);  // the owners' drifted positions and step velocities
+      refresh_ghosts();  // the owners' drifted positions and velocities
       lap(&step_timers::neighbour);
     }
     evaluate<Sample, true>(parts.force.data(), parts.torque.data(), wall_force, true);
@@ -306,7 +308,8 @@ private:
   void evaluate(vec3* F, vec3* T, std::array<vec3, n_walls>& wf, bool diagnostics) {
     constexpr bool separate = Commit && Integrator::separate_step_velocity;
     contact::step_motion motion{};
-    if constexpr (separate) motion = {integrator.step_velocity(), integrator.step_omega()};
+    if constexpr (separate && ghost_step_rows) motion = {step_v_.data(), step_w_.data()};
+    else if constexpr (separate) motion = {integrator.step_velocity(), integrator.step_omega()};
     const std::size_t n = parts.size();
     for (std::size_t i = 0; i < n; ++i) {
       F[i] = {};
@@ -432,7 +435,26 @@ private:
     if constexpr (n_walls > 0) integrate::detail::permute_array(wall_records, order);
   }
 
+  /// Distributed with an integrator whose drift velocities are its own (Gear, leapfrog): the
+  /// pairs with ghosts read the ghosts' step velocities too, so they travel with the refresh.
+  static constexpr bool ghost_step_rows = Domain::distributed && Integrator::separate_step_velocity;
+  /// The ghost refresh; with ghost_step_rows, step_v_/step_w_ get every particle's step
+  /// velocities (owned rows from the integrator, ghost rows from their owners).
+  void refresh_ghosts() {
+    if constexpr (ghost_step_rows) {
+      const std::size_t n = parts.n_owned();
+      step_v_.resize(parts.size());
+      step_w_.resize(parts.size());
+      std::copy_n(integrator.step_velocity(), n, step_v_.begin());
+      std::copy_n(integrator.step_omega(), n, step_w_.begin());
+      domain.refresh_ghosts(parts, step_v_, step_w_);
+    } else if constexpr (Domain::distributed) {
+      domain.refresh_ghosts(parts);
+    }
+  }
+
   contact::force_scratch scratch_;
+  std::vector<vec3> step_v_, step_w_;  // ghost_step_rows only: step velocities of owned + ghosts
   neighbor::pair_history_table<record> history_scratch_;  // rebuild()'s carry-over table
   std::vector<vec3> probe_force_, probe_torque_;  // refresh_samples()' throw-away forces
   bool initialized_ = false;

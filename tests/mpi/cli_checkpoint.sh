@@ -3,18 +3,19 @@
 # to strain 0.2 on 2 ranks writes a checkpoint, which resumes to 0.4 on 3 ranks and on one
 # process; both reports must equal the uninterrupted single-process run to 0.4 within 1e-7
 # relative (round-off of the redistribution grows over ~3000 steps to ~1e-10, measured) and have
-# the same sample count.
+# the same sample count. For each of velocity Verlet, Gear and leapfrog.
 set -euo pipefail
 mpirun=$1; exe=$2
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
-a=(--box 7 --warmup 0.1 --json)
+for integ in velocity_verlet gear leapfrog; do  # leapfrog and Gear: their state travels too
+a=(--box 7 --warmup 0.1 --integrator "$integ" --json)
 "$mpirun" --oversubscribe -np 2 "$exe" "${a[@]}" --strain 0.2 --checkpoint "$work/ck.bin" > "$work/half.json" 2>/dev/null
 "$mpirun" --oversubscribe -np 3 "$exe" "${a[@]}" --strain 0.4 --resume "$work/ck.bin" > "$work/res3.json" 2>/dev/null
 "$exe" "${a[@]}" --strain 0.4 --resume "$work/ck.bin" > "$work/res1.json" 2>/dev/null
 "$exe" "${a[@]}" --strain 0.4 > "$work/full.json" 2>/dev/null
-/usr/bin/python3 - "$work" <<'PY'
+/usr/bin/python3 - "$work" "$integ" <<'PY'
 import json, sys
-w = sys.argv[1]
+w, integ = sys.argv[1:3]
 full = json.load(open(f"{w}/full.json"))
 bad = 0
 for name, ranks in (("res3", 3), ("res1", 1)):
@@ -23,8 +24,9 @@ for name, ranks in (("res3", 3), ("res1", 1)):
     for k in ("shear_stress", "pressure", "temperature", "coordination", "order_parameter", "mu_eff"):
         rel = abs(d[k] - full[k]) / abs(full[k])
         ok = ok and rel < 1e-7
-        print(f"{name} {k}: {d[k]!r} vs {full[k]!r} (relative {rel:.2e})")
-    print(("ok  " if ok else "FAIL") + f" resumed on {ranks} rank(s) from a checkpoint written on 2")
+        print(f"{integ} {name} {k}: {d[k]!r} vs {full[k]!r} (relative {rel:.2e})")
+    print(("ok  " if ok else "FAIL") + f" {integ}: resumed on {ranks} rank(s) from a checkpoint written on 2")
     bad += not ok
 sys.exit(1 if bad else 0)
 PY
+done

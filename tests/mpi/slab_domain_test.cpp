@@ -20,10 +20,13 @@
 #include <cstdio>
 #include <string>
 #include <map>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "rheodem/contact/spring_dashpot.hpp"
+#include "rheodem/integrate/gear.hpp"
+#include "rheodem/integrate/leapfrog.hpp"
 #include "rheodem/io/checkpoint.hpp"
 #include "rheodem/measure/sampler.hpp"
 #include "rheodem/parallel/slab_domain.hpp"
@@ -61,26 +64,48 @@ void set_up(Sim& s, double box, double skin) {
   scenes::setup_homogeneous_shear(s, p);
 }
 
-/// Shear the single process up to `strain`, then start the distributed simulation from its
-/// state: particles (forces included), box, and the contacts' records by id.
-void start_from(serial_sim& one, mpi_sim& many, double strain) {
-  one.initialize();
-  while (one.box.strain < strain) one.advance();
+/// Continue the single process `one` on the ranks from its current state: `many` takes its
+/// particles (with the forces of its last step), box, walls and their records, parameters and
+/// clocks, and, by id, the contacts' records and the integrator's state.
+template <class Serial, class Many>
+void continue_on_ranks(const Serial& one, Many& many) {
   many.parts = one.parts;
   many.box = one.box;
+  many.walls = one.walls;
+  many.wall_records = one.wall_records;
+  many.gravity = one.gravity;
   many.contact = one.contact;
   many.nlist.skin = one.nlist.skin;
   many.dt = one.dt;
   many.time = one.time;
   many.step = one.step;
-  many.initialize();  // distributes the particles; its evaluate-only forces are replaced below
+  many.initialize();  // distributes the particles and their wall records; forces replaced below
   many.restore_history(one.history_table());
   std::vector<std::size_t> at(one.parts.size());
   for (std::size_t i = 0; i < one.parts.size(); ++i) at[one.parts.id[i]] = i;
-  for (std::size_t i = 0; i < many.parts.n_owned(); ++i) {
+  const std::size_t n = many.parts.n_owned();
+  for (std::size_t i = 0; i < n; ++i) {
     many.parts.force[i] = one.parts.force[at[many.parts.id[i]]];
     many.parts.torque[i] = one.parts.torque[at[many.parts.id[i]]];
   }
+  // initialize() reset the integrator; its state rows, by id (none before the first step)
+  std::vector<const void*> from;
+  one.integrator.for_each_array([&](const auto& a) { from.push_back(&a); });
+  std::size_t k = 0;
+  many.integrator.for_each_array([&](auto& a) {
+    const auto& src = *static_cast<const std::decay_t<decltype(a)>*>(from[k++]);
+    a.clear();
+    if (!src.empty())
+      for (std::size_t i = 0; i < n; ++i) a.push_back(src[at[many.parts.id[i]]]);
+  });
+}
+
+/// Shear the single process up to `strain`, then continue it on the ranks.
+template <class Serial, class Many>
+void start_from(Serial& one, Many& many, double strain) {
+  one.initialize();
+  while (one.box.strain < strain) one.advance();
+  continue_on_ranks(one, many);
 }
 
 /// The pair vector of two copies of a particle, folded through the Lees–Edwards images (a
@@ -208,10 +233,11 @@ TEST_CASE("slab domain: owned particles partition the system, every id once") {
   if (world_size() > 1) CHECK(s.domain.sum(static_cast<double>(s.parts.ghosts)) > 0);
 }
 
-TEST_CASE("slab domain: one rank is the single process bit for bit") {
+TEST_CASE_TEMPLATE("slab domain: one rank is the single process bit for bit", I, integrate::velocity_verlet,
+                   integrate::leapfrog, integrate::gear) {
   if (world_size() != 1) return;
-  serial_sim one;
-  mpi_sim many;
+  simulation<law, boundary::lees_edwards, I, feats> one;
+  simulation<law, boundary::lees_edwards, I, feats, parallel::slab_domain> many;
   set_up(one, 7, 0.3);
   set_up(many, 7, 0.3);
   one.initialize();
@@ -430,47 +456,139 @@ TEST_CASE("slab domain: a checkpoint of a run over ranks resumes on any rank cou
   CHECK(one.history_table().entries().size() > 0);
 }
 
-TEST_CASE("slab domain: ranks that own no particle") {
-  // A dilute cluster across the middle of a tall periodic box: with 4 or 8 ranks along z,
-  // the upper ones own nothing for the whole run (and hold at most ghosts).
-  using psim = simulation<law, boundary::periodic_box, integrate::velocity_verlet, feats>;
-  using pmpi = simulation<law, boundary::periodic_box, integrate::velocity_verlet, feats, parallel::slab_domain>;
-  auto build = [](auto& s) {
-    s.box = boundary::periodic_box({0, 0, 0}, {6, 6, 24});
-    s.contact = scenes::homogeneous_shear_contact<law>(scenes::homogeneous_shear_params{});
-    s.nlist.skin = 0.3;
-    const counter_rng rng(7, 1);
-    auto cur = rng.make_cursor();
-    for (int i = 0; i < 5; ++i)
-      for (int j = 0; j < 5; ++j)
-        for (int k = 0; k < 2; ++k)
-          s.parts.add({0.6 + 1.05 * i, 0.6 + 1.05 * j, 11.5 + 1.02 * k}, 0.5, 1.0,
-                      {cur.uniform() - 0.5, cur.uniform() - 0.5, 0.2 * (cur.uniform() - 0.5)});
-    s.dt = s.collision_time() / 50;
+TEST_CASE_TEMPLATE("slab domain: ranks that own no particle", I, integrate::velocity_verlet, integrate::leapfrog,
+                   integrate::gear) {
+  // A dilute cluster across the middle of a tall periodic box: with 4 or 8 ranks along z, the
+  // upper ones own nothing for the whole run (and hold at most ghosts). Then the same cluster
+  // rising at 8 d over the window (a Galilean boost): it enters ranks that owned nothing, which
+  // must take the integrator's rows of their arrivals as they are (a rank with no particle
+  // cannot tell a started integrator from one that has not started).
+  using psim = simulation<law, boundary::periodic_box, I, feats>;
+  using pmpi = simulation<law, boundary::periodic_box, I, feats, parallel::slab_domain>;
+  for (bool rising : {false, true}) {
+    CAPTURE(rising);
+    auto build = [&](auto& s) {
+      s.box = boundary::periodic_box({0, 0, 0}, {6, 6, 24});
+      s.contact = scenes::homogeneous_shear_contact<law>(scenes::homogeneous_shear_params{});
+      s.nlist.skin = 0.3;
+      const counter_rng rng(7, 1);
+      auto cur = rng.make_cursor();
+      for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j)
+          for (int k = 0; k < 2; ++k)
+            s.parts.add({0.6 + 1.05 * i, 0.6 + 1.05 * j, 11.5 + 1.02 * k}, 0.5, 1.0,
+                        {cur.uniform() - 0.5, cur.uniform() - 0.5, 0.2 * (cur.uniform() - 0.5)});
+      s.dt = s.collision_time() / 50;
+      if (rising)
+        for (auto& v : s.parts.velocity) v.z += 8.0 / (300 * s.dt);
+    };
+    psim one;
+    pmpi many;
+    build(one);
+    build(many);
+    one.initialize();
+    many.initialize();
+    bool was_empty = false, filled_after_empty = false;
+    for (int k = 0; k < 300; ++k) {
+      one.advance();
+      many.advance();
+      was_empty = was_empty || many.parts.n_owned() == 0;
+      filled_after_empty = filled_after_empty || (was_empty && many.parts.n_owned() > 0);
+    }
+    if (!rising && world_size() >= 4 && world_rank() == world_size() - 1) CHECK(many.parts.n_owned() == 0);
+    if (rising && world_size() >= 4) CHECK(many.domain.any(filled_after_empty));
+    const particles all = parallel::gather_particles(many.parts, MPI_COMM_WORLD, 0);
+    if (world_rank() == 0) {
+      REQUIRE(all.size() == one.parts.size());
+      double worst = 0;
+      for (std::size_t i = 0; i < one.parts.size(); ++i) {
+        const std::size_t k = one.parts.id[i];
+        vec3 d = all.position[k] - one.parts.position[i];
+        for (int a = 0; a < 3; ++a) d[a] -= one.box.length()[a] * std::round(d[a] / one.box.length()[a]);
+        worst = std::max(worst, norm(d));
+      }
+      CHECK(worst < 1e-8);
+    }
+  }
+}
+
+TEST_CASE_TEMPLATE("slab domain: integrators with their own state (leapfrog, Gear) over ranks", I, integrate::leapfrog,
+                   integrate::gear) {
+  // Leapfrog keeps half-step velocities, Gear its scaled derivatives; both advance the contacts'
+  // springs with step velocities of their own (the drift's), which the pairs with a ghost read
+  // from the ghost's owner. Three runs against one process, tolerances as in the header comment:
+  // (1) sheared across the fold of the Lees-Edwards boundary with slabs along y; (2) drifting
+  // along z at 50 gamma-dot d with a skin of 0.015 d, so that the list is rebuilt, and particles
+  // migrate with their integrator rows, every second step (a rebuild falls between the
+  // predictor and the force evaluation: the step's chord velocities migrate too); (3) a checkpoint
+  // of the ranks' run (gathered by id) resumed on the ranks.
+  using serial_t = simulation<law, boundary::lees_edwards, I, feats>;
+  using mpi_t = simulation<law, boundary::lees_edwards, I, feats, parallel::slab_domain>;
+  {
+    serial_t one;
+    mpi_t many;
+    many.domain = parallel::slab_domain(MPI_COMM_WORLD, 1);
+    set_up(one, 7, 0.3);
+    start_from(one, many, 0.48);
+    for (int k = 0; k < 300; ++k) {
+      one.advance();
+      many.advance();
+    }
+    const comparison c = compare(one, many);
+    check_same_state(c);
+    if (world_rank() == 0) MESSAGE(std::string(I::name) << ", ranks " << world_size() << ", across the fold: max |dx| " << c.position);
+  }
+  serial_t one;
+  mpi_t many;
+  set_up(one, 7, 0.015);
+  set_up(many, 7, 0.015);
+  start_from(one, many, 0.1);
+  const vec3 drift{0, 0, 50};
+  for (auto& v : one.parts.velocity) v += drift;
+  for (std::size_t i = 0; i < many.parts.n_owned(); ++i) many.parts.velocity[i] += drift;
+  // The integrators' velocity state is lab-frame-like too: the same boost, so the physics is the
+  // unboosted scene's on both sides.
+  auto boost_state = [&](auto& integ, std::size_t n) {
+    if constexpr (std::is_same_v<I, integrate::leapfrog>) {
+      int k = 0;
+      integ.for_each_array([&](auto& a) { if (k++ == 0) for (std::size_t i = 0; i < std::min(n, a.size()); ++i) a[i] += drift; });
+    } else {
+      (void)integ, (void)n;  // Gear's state holds derivatives of order >= 2 only: boost-free
+    }
   };
-  psim one;
-  pmpi many;
-  build(one);
-  build(many);
-  one.initialize();
-  many.initialize();
+  boost_state(one.integrator, one.parts.size());
+  boost_state(many.integrator, many.parts.n_owned());
+  const std::size_t builds0 = one.nlist.builds;
+  const double t0 = one.time;
   for (int k = 0; k < 300; ++k) {
     one.advance();
     many.advance();
   }
-  if (world_size() >= 4 && world_rank() == world_size() - 1) CHECK(many.parts.n_owned() == 0);
-  const particles all = parallel::gather_particles(many.parts, MPI_COMM_WORLD, 0);
-  if (world_rank() == 0) {
-    REQUIRE(all.size() == one.parts.size());
-    double worst = 0;
-    for (std::size_t i = 0; i < one.parts.size(); ++i) {
-      const std::size_t k = one.parts.id[i];
-      vec3 d = all.position[k] - one.parts.position[i];
-      for (int a = 0; a < 3; ++a) d[a] -= one.box.length()[a] * std::round(d[a] / one.box.length()[a]);
-      worst = std::max(worst, norm(d));
-    }
-    CHECK(worst < 1e-8);
+  CHECK(one.nlist.builds - builds0 >= 140);
+  const double migrated = many.domain.sum(static_cast<double>(many.domain.statistics().migrations));
+  // as in the velocity Verlet case: N x (drift distance / slab thickness), within a few per cent
+  const double expected = static_cast<double>(one.parts.size()) * drift.z * (one.time - t0) * world_size() / one.box.length().z;
+  if (world_size() > 1) CHECK(migrated > 0.8 * expected);
+  comparison c = compare(one, many);
+  check_same_state(c);
+  if (world_rank() == 0) MESSAGE(std::string(I::name) << ", ranks " << world_size() << ", drifting: migrations " << migrated << ", max |dx| " << c.position);
+  // (3) the checkpoint
+  const serial_t gathered = many.domain.template gather_simulation<serial_t>(many);
+  std::vector<std::byte> image;
+  if (world_rank() == 0) image = io::encode_checkpoint(gathered);
+  unsigned long long size = image.size();
+  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  image.resize(size);
+  MPI_Bcast(image.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  mpi_t again;
+  io::decode_checkpoint(image, again);
+  again.domain.distribute_loaded(again);
+  for (int k = 0; k < 300; ++k) {
+    one.advance();
+    again.advance();
   }
+  c = compare(one, again);
+  check_same_state(c);
 }
 
 namespace {
@@ -497,24 +615,7 @@ void start_couette(couette_serial& one, couette_mpi& many, double boost, double 
   one.walls[boundary::couette_slice::fixed_wall].velocity.x = boost;
   one.walls[boundary::couette_slice::floor_wall].velocity.x = boost;
   for (auto& v : one.parts.velocity) v.x += boost;
-  many.parts = one.parts;
-  many.box = one.box;
-  many.walls = one.walls;
-  many.wall_records = one.wall_records;
-  many.gravity = one.gravity;
-  many.contact = one.contact;
-  many.nlist.skin = one.nlist.skin;
-  many.dt = one.dt;
-  many.time = one.time;
-  many.step = one.step;
-  many.initialize();  // distributes the particles and their wall records
-  many.restore_history(one.history_table());
-  std::vector<std::size_t> at(one.parts.size());
-  for (std::size_t i = 0; i < one.parts.size(); ++i) at[one.parts.id[i]] = i;
-  for (std::size_t i = 0; i < many.parts.n_owned(); ++i) {
-    many.parts.force[i] = one.parts.force[at[many.parts.id[i]]];
-    many.parts.torque[i] = one.parts.torque[at[many.parts.id[i]]];
-  }
+  continue_on_ranks(one, many);
 }
 
 /// Largest difference of the wall records (by particle id) between the single process and the

@@ -97,11 +97,14 @@ public:
   /// and the force evaluation that reads them.
   void permute(const std::vector<std::uint32_t>& order) {
     for_each_array([&](auto& a) { detail::permute_array(a, order); });
-    detail::permute_array(step_v_, order);
-    detail::permute_array(step_w_, order);
+    for_each_step_array([&](auto& a) { detail::permute_array(a, order); });
   }
   template <class F> void for_each_array(F&& f) { list(*this, f); }
   template <class F> void for_each_array(F&& f) const { list(*this, f); }
+  /// The chord velocities of the current step: not state, but a rebuild (and a migration) falls
+  /// between the predictor that writes them and the force evaluation that reads them.
+  template <class F> void for_each_step_array(F&& f) { f(step_v_); f(step_w_); }
+  template <class F> void for_each_step_array(F&& f) const { f(step_v_); f(step_w_); }
 
 private:
   template <class Self, class F> static void list(Self& s, F& f) {

@@ -19,6 +19,12 @@
 //   post_force(particles, box, dt)  everything after it
 //   permute(order), for_each_array(f)  its per-particle arrays follow the spatial sort, and are
 //                                   written to checkpoints field by field.
+//   for_each_step_array(f)          (optional) per-particle arrays that one step's predictor
+//                                   fills and its force evaluation reads, not checkpointed
+//                                   (Gear's chord velocities): they migrate with their particles
+//                                   when a rebuild falls inside the step (parallel/slab_domain.hpp).
+// Every per-particle array holds one row per owned particle (particles::n_owned()), or none before
+// the first step: the ghosts of a domain decomposition have no integrator state.
 #pragma once
 
 #include <concepts>
@@ -55,6 +61,24 @@ concept integrator = requires(I i, particles& p, const boundary::periodic_box& b
   { c.step_velocity() } -> std::convertible_to<const vec3*>;
   { c.step_omega() } -> std::convertible_to<const vec3*>;
 });
+
+namespace detail {
+template <class I, class F>
+concept has_step_arrays = requires(I& i, F& f) { i.for_each_step_array(f); };
+}  // namespace detail
+
+/// An integrator's step arrays (for_each_step_array), if it has any.
+template <class I, class F>
+void for_each_step_array(I& integ, F&& f) {
+  if constexpr (detail::has_step_arrays<I, F>) integ.for_each_step_array(f);
+}
+/// Every per-particle array of an integrator: its state (for_each_array) and its step arrays.
+/// What migrates with a particle and follows the sort.
+template <class I, class F>
+void for_each_row_array(I& integ, F&& f) {
+  integ.for_each_array(f);
+  for_each_step_array(integ, f);
+}
 
 /// A list of integrator types (the examples' --integrator choices: integrate/all.hpp).
 template <class... I>

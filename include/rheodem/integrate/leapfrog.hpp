@@ -42,8 +42,8 @@ public:
     const std::size_t n = p.n_owned();
     if (half_.size() != n) {  // first step: v_{1/2} from v_0 and F_0
       detail::kick_spin(p, b, 0.5 * dt);
-      half_ = p.velocity;
-      spin_half_ = p.omega;
+      half_.assign(p.velocity.begin(), p.velocity.begin() + static_cast<long>(n));  // owned rows: no ghosts
+      spin_half_.assign(p.omega.begin(), p.omega.begin() + static_cast<long>(n));
     }
     // One pass: drift with v_{n+1/2}, then the predicted v(t_{n+1}) = v_{n+1/2} + dt/2 F_n/m (and
     // the same for ω) for the force evaluation, written to particles::velocity/omega.

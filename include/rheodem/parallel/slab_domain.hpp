@@ -36,9 +36,13 @@
 //  * Walls (the Couette slice): every rank applies every wall to its owned particles; a particle's
 //    wall records are rows of its own arrays and migrate with it; the wall forces are summed over
 //    the ranks each step, so every rank holds the total force on each wall.
-// Not yet supported (refused with an error): integrators with per-particle state or separate
-// step velocities (Gear, leapfrog), slabs along x with sliding images, periodic axes narrower
-// than two cutoffs.
+//  * Integrators with per-particle state (Gear's derivatives, leapfrog's half-step velocities)
+//    migrate it with their particles, as rows like the wall records; where the forces see other
+//    velocities than the drift (Gear, leapfrog), the step velocities of the owners travel with
+//    every ghost refresh (and once more after a rebuild, which falls between the predictor that
+//    writes them and the force evaluation that reads them).
+// Not yet supported (refused with an error): slabs along x with sliding images, periodic axes
+// narrower than two cutoffs.
 #pragma once
 
 #include <algorithm>
@@ -51,6 +55,7 @@
 
 #include "rheodem/core/error.hpp"
 #include "rheodem/core/particles.hpp"
+#include "rheodem/integrate/integrator.hpp"
 #include "rheodem/neighbor/pair_history.hpp"
 #include "rheodem/parallel/mpi_exchange.hpp"  // <mpi.h>, C interface only
 
@@ -146,33 +151,22 @@ public:
       if (e.record.touching && std::binary_search(owned.begin(), owned.end(), e.id_a)) put(out[root], e);
     const std::vector<char> in = all_to_all(comm_, out);
     particles all = gather_particles(s.parts, comm_, root);
-    // The wall records, by id (the gathered particles are sorted by id).
-    using wall_row = typename decltype(s.wall_records)::value_type;
-    std::vector<std::pair<std::uint32_t, wall_row>> rows;
-    if constexpr (Sim::n_walls > 0) {
-      std::vector<std::vector<char>> w_out(P);
-      for (std::size_t i = 0; i < s.parts.n_owned(); ++i) {
-        put(w_out[root], s.parts.id[i]);
-        put(w_out[root], i < s.wall_records.size() ? s.wall_records[i] : wall_row{});  // none before the first rebuild
-      }
-      const std::vector<char> w_in = all_to_all(comm_, w_out);
-      for (std::size_t at = 0; at < w_in.size();) {
-        const auto id = take<std::uint32_t>(w_in.data(), at);
-        rows.emplace_back(id, take<wall_row>(w_in.data(), at));
-      }
-      std::sort(rows.begin(), rows.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    }
+    // The wall records and the integrator's state, by id (the gathered particles are sorted by id).
+    std::vector<typename decltype(s.wall_records)::value_type> wall_rows;
+    if constexpr (Sim::n_walls > 0) wall_rows = gather_rows(s.parts, s.wall_records, root);
     Serial one;
-    if (rank() != root) return one;
+    one.integrator = s.integrator;
+    one.integrator.for_each_array([&](auto& a) { a = gather_rows(s.parts, a, root); });
+    integrate::for_each_step_array(one.integrator, [](auto& a) { a.clear(); });  // the next predictor's
+    if (rank() != root) return Serial{};
     one.parts = std::move(all);
-    for (const auto& r : rows) one.wall_records.push_back(r.second);
+    one.wall_records = std::move(wall_rows);
     one.walls = s.walls;
     one.wall_force = s.wall_force;
     one.box = s.box;
     one.contact = s.contact;
     one.gravity = s.gravity;
     one.damping = s.damping;
-    one.integrator = s.integrator;
     one.nlist.skin = s.nlist.skin;
     one.dt = s.dt;
     one.time = s.time;
@@ -192,6 +186,35 @@ public:
     one.restore_history(t);
     if (s.initialized()) one.mark_initialized();
     return one;
+  }
+
+  /// Rows of a per-particle array (one per owned particle, ghosts' rows ignored; or none) of
+  /// every rank on `root`, sorted by particle id; empty if no rank has rows. Collective.
+  template <class T>
+  std::vector<T> gather_rows(const particles& p, const std::vector<T>& a, int root) const {
+    const std::size_t n = p.n_owned();
+    const bool has = n > 0 && a.size() >= n;
+    const double with_rows = sum(has ? static_cast<double>(n) : 0.0);
+    if (with_rows > 0 && with_rows != sum(static_cast<double>(n)))  // every rank decides alike
+      throw configuration_error("slab_domain: a per-particle array (integrator state or wall records) has rows on "
+                                "some ranks only");
+    std::vector<std::vector<char>> out(ranks());
+    if (has)
+      for (std::size_t i = 0; i < n; ++i) {
+        put(out[root], p.id[i]);
+        put(out[root], a[i]);
+      }
+    const std::vector<char> in = all_to_all(comm_, out);
+    std::vector<std::pair<std::uint32_t, T>> rows;
+    for (std::size_t at = 0; at < in.size();) {
+      const auto id = take<std::uint32_t>(in.data(), at);
+      rows.emplace_back(id, take<T>(in.data(), at));
+    }
+    std::sort(rows.begin(), rows.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<T> sorted;
+    sorted.reserve(rows.size());
+    for (auto& r : rows) sorted.push_back(std::move(r.second));
+    return sorted;
   }
 
   /// After io::load_checkpoint into a distributed simulation on every rank (each then holds the
@@ -215,13 +238,15 @@ public:
     p.ghosts = 0;
   }
 
-  /// Send the particles that left this rank's slab, each with its contacts' records and its rows
-  /// of `extra` (per-particle arrays parallel to the particles, e.g. the wall records), and take
-  /// in those that arrive. The first call only keeps this rank's share of a replicated set-up.
+  /// Send the particles that left this rank's slab, each with its contacts' records, its rows
+  /// of `extra` (per-particle arrays parallel to the particles, e.g. the wall records) and its
+  /// rows of the integrator's arrays (integrate::for_each_row_array: its state and the step's
+  /// chord velocities, since a rebuild falls between the predictor and the force evaluation),
+  /// and take in those that arrive. The first call only keeps this rank's share of a replicated
+  /// set-up.
   template <class Box, class Record, class Integrator, class... Extra>
-  void migrate(particles& p, const Box& box, neighbor::pair_history_table<Record>& table, const Integrator& integ,
+  void migrate(particles& p, const Box& box, neighbor::pair_history_table<Record>& table, Integrator& integ,
                std::vector<Extra>&... extra) {
-    if (ranks() > 1) check_integrator(integ);  // one rank has no ghosts and keeps every array in order
     if constexpr (Box::tilted_images)
       if (axis_ == 0)
         throw configuration_error("slab_domain: slabs along x cut the sliding (Lees-Edwards) images; use axis 1 or 2");
@@ -229,10 +254,23 @@ public:
     const std::size_t n = p.size();
     std::vector<int> dest(n);
     for (std::size_t i = 0; i < n; ++i) dest[i] = owner(box, p.position[i][axis_]);
+    // An integrator array holds a row per particle, or none before the first step ("absent";
+    // a rank owning nothing cannot tell, and adopts what arrives). Which arrays are present goes
+    // with every message as a bit mask, so a rank that owned nothing does not start its
+    // arrivals afresh (a second half kick of leapfrog, a new Gear history).
+    std::uint32_t present = 0;
+    int arrays = 0;
+    integrate::for_each_row_array(integ, [&](auto& a) {
+      if (arrays >= 32) throw configuration_error("slab_domain: an integrator with more than 32 per-particle arrays");
+      if (a.size() == n && n > 0) present |= 1u << arrays;
+      else a.clear();  // absent (or stale: e.g. Gear's higher derivatives before its first step)
+      ++arrays;
+    });
     auto keep_mine = [&] {
       auto mine = [&](std::size_t i) { return dest[i] == me; };
       keep_if(p, mine);
       (keep_rows(extra, mine), ...);
+      integrate::for_each_row_array(integ, [&](auto& a) { if (!a.empty()) keep_rows(a, mine); });
     };
     if (replicated_) {  // every rank holds everything: keep mine, nothing to send
       keep_mine();
@@ -248,13 +286,16 @@ public:
       auto it = std::lower_bound(moving.begin(), moving.end(), std::pair<std::uint32_t, int>{id, -1});
       return it != moving.end() && it->first == id ? it->second : -1;
     };
-    // Per destination: particle count, particles, record count, records.
+    // Per destination: particle count, integrator mask, particles (each: its arrays, its extra
+    // rows, its integrator rows), record count, records.
     std::vector<std::vector<char>> parts_out(P), recs_out(P);
     std::vector<std::uint32_t> n_parts(P, 0), n_recs(P, 0);
     for (std::size_t i = 0; i < n; ++i)
       if (dest[i] != me) {
-        p.for_each_array([&](const auto& a) { put(parts_out[dest[i]], a[i]); });
-        (put(parts_out[dest[i]], extra[i]), ...);
+        std::vector<char>& o = parts_out[dest[i]];
+        p.for_each_array([&](const auto& a) { put(o, a[i]); });
+        (put(o, extra[i]), ...);
+        integrate::for_each_row_array(integ, [&](const auto& a) { if (!a.empty()) put(o, a[i]); });
         ++n_parts[dest[i]];
       }
     for (const auto& e : table.entries()) {
@@ -264,6 +305,7 @@ public:
     }
     for (int r = 0; r < P; ++r) {
       put(out[r], n_parts[r]);
+      put(out[r], present);
       out[r].insert(out[r].end(), parts_out[r].begin(), parts_out[r].end());
       put(out[r], n_recs[r]);
       out[r].insert(out[r].end(), recs_out[r].begin(), recs_out[r].end());
@@ -278,12 +320,18 @@ public:
     for (int r = 0; r < P; ++r) {
       std::size_t at = static_cast<std::size_t>(from[r]);
       const auto np = take<std::uint32_t>(in.data(), at);
+      const auto mask = take<std::uint32_t>(in.data(), at);
       for (std::uint32_t k = 0; k < np; ++k) {
         p.for_each_array([&](auto& a) {
           using T = typename std::decay_t<decltype(a)>::value_type;
           a.push_back(take<T>(in.data(), at));
         });
         (extra.push_back(take<Extra>(in.data(), at)), ...);
+        int j = 0;
+        integrate::for_each_row_array(integ, [&](auto& a) {
+          using T = typename std::decay_t<decltype(a)>::value_type;
+          if (mask & (1u << j++)) a.push_back(take<T>(in.data(), at));
+        });
       }
       const auto nr = take<std::uint32_t>(in.data(), at);
       for (std::uint32_t k = 0; k < nr; ++k) arrived.push_back(take<neighbor::keyed_record<Record>>(in.data(), at));
@@ -299,6 +347,11 @@ public:
       if (!table.find(e.id_a, e.id_b)) merged.push_back(e);
     }
     if (merged.size() > held) table.assign(std::move(merged));
+    bool mixed = false;
+    integrate::for_each_row_array(integ, [&](const auto& a) { mixed = mixed || (!a.empty() && a.size() != p.size()); });
+    if (any(mixed))  // every rank throws, none waits in the next exchange
+      throw configuration_error("slab_domain: the ranks disagree on whether the integrator has started "
+                                "(reset or stepped on some ranks only)");
   }
 
   /// After the spatial sort: append, as ghosts, the other ranks' particles within `cutoff` of
@@ -330,10 +383,9 @@ public:
     for (int r = 0; r < P; ++r) stats_.rebuild_bytes += out[r].size();
     std::vector<int> from;
     const std::vector<char> in = exchange(out, &from);
-    // What each rank will send in every refresh until the next rebuild: its ghosts' state.
-    refresh_in_.assign(P, 0);
-    for (int r = 0; r < P; ++r)
-      refresh_in_[r] = (from[r + 1] - from[r]) / static_cast<int>(particle_bytes(p)) * static_cast<int>(refresh_record_bytes);
+    // How many ghosts each rank will refresh here until the next rebuild.
+    ghosts_from_.assign(P, 0);
+    for (int r = 0; r < P; ++r) ghosts_from_[r] = (from[r + 1] - from[r]) / static_cast<int>(particle_bytes(p));
     std::size_t at = 0, added = 0;
     while (at < in.size()) {
       p.for_each_array([&](auto& a) {
@@ -345,24 +397,31 @@ public:
     p.ghosts = added;
   }
 
-  /// Every step without a rebuild: the owners' current positions, velocities and spins.
-  void refresh_ghosts(particles& p) {
+  /// Every step without a rebuild: the owners' current positions, velocities and spins, and the
+  /// rows of `rows` (arrays of p.size() rows whose owned rows the caller has filled: the
+  /// integrator's step velocities), into the ghosts' rows.
+  template <class... Rows>
+  void refresh_ghosts(particles& p, std::vector<Rows>&... rows) {
     const int P = ranks();
     // No ghosts made yet: a one-rank run resumed from a checkpoint steps on its restored list
     if (send_.size() != static_cast<std::size_t>(P)) {
       send_.assign(P, {});
-      refresh_in_.assign(P, 0);
+      ghosts_from_.assign(P, 0);
     }
+    constexpr std::size_t record_bytes = 3 * sizeof(vec3) + (sizeof(Rows) + ... + 0);
     std::vector<std::vector<char>>& out = refresh_out_;
     out.resize(P);
+    refresh_in_.resize(P);
     for (int r = 0; r < P; ++r) {
       out[r].clear();
       for (std::uint32_t i : send_[r]) {
         put(out[r], p.position[i]);
         put(out[r], p.velocity[i]);
         put(out[r], p.omega[i]);
+        (put(out[r], rows[i]), ...);
       }
       stats_.refresh_bytes += out[r].size();
+      refresh_in_[r] = ghosts_from_[r] * static_cast<int>(record_bytes);
     }
     const std::vector<char> in = exchange(out, nullptr, &refresh_in_);  // the counts are known
     std::size_t at = 0;
@@ -370,12 +429,12 @@ public:
       p.position[g] = take<vec3>(in.data(), at);
       p.velocity[g] = take<vec3>(in.data(), at);
       p.omega[g] = take<vec3>(in.data(), at);
+      ((rows[g] = take<Rows>(in.data(), at)), ...);
     }
     ++stats_.refreshes;
   }
 
 private:
-  static constexpr std::size_t refresh_record_bytes = 3 * sizeof(vec3);  // position, velocity, spin
   /// Bytes of one particle's arrays in a ghost or migration message.
   static std::size_t particle_bytes(const particles& p) {
     std::size_t b = 0;
@@ -388,19 +447,6 @@ private:
     std::vector<char> in = all_to_all(comm_, out, from, known);
     stats_.comm_seconds += MPI_Wtime() - t0;
     return in;
-  }
-  template <class Integrator>
-  static void check_integrator(const Integrator& integ) {
-    // A run-time refusal, not a static_assert: programs that pick the integrator at run time
-    // (the examples) instantiate every one.
-    if (Integrator::separate_step_velocity)
-      throw configuration_error(std::string("slab_domain: the integrator ") + Integrator::name +
-                                " evaluates forces at separate step velocities, which the ghosts do not carry yet");
-    int arrays = 0;
-    integ.for_each_array([&](auto&&...) { ++arrays; });
-    if (arrays > 0)
-      throw configuration_error(std::string("slab_domain: the integrator ") + Integrator::name +
-                                " keeps per-particle state, which does not migrate yet");
   }
   template <class T, class Keep>
   static void keep_rows(std::vector<T>& a, Keep&& keep) {
@@ -426,7 +472,8 @@ private:
   int axis_ = 2;
   bool replicated_ = true;
   std::vector<std::vector<std::uint32_t>> send_;  // per rank: local indices sent as ghosts
-  std::vector<int> refresh_in_;                   // per rank: bytes its refreshes bring here
+  std::vector<int> ghosts_from_;                  // per rank: the ghosts its refreshes bring here
+  std::vector<int> refresh_in_;                   // per rank: their bytes (scratch)
   std::vector<std::vector<char>> refresh_out_;
   domain_statistics stats_;
 };
