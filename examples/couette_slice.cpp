@@ -21,8 +21,9 @@
 // MPI (built with -DRHEODEM_MPI=ON): `mpirun -np N couette_slice ...` runs the same scene over N
 // ranks in slabs along x (parallel/slab_domain.hpp; the walls act on every rank's particles and
 // their forces are summed over the ranks) and prints the same report, with "ranks": N, from rank
-// 0. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. The
-// per-particle files (--vtk, --contacts, --lammps-data) are refused over several ranks for now.
+// 0. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. Rank 0
+// writes the per-particle files (--vtk, --contacts, --lammps-data) from a copy of the whole system
+// gathered by particle id: the files one process writes for the same state.
 #include <cstdint>
 #include <fstream>
 #include <iostream>
@@ -38,6 +39,7 @@
 #include "rheodem/io/json.hpp"
 #include "rheodem/io/lammps_data.hpp"
 #include "rheodem/io/vtk.hpp"
+#include "rheodem/parallel/whole_system.hpp"
 #include "rheodem/io/vtp.hpp"
 #include "rheodem/scenes/couette_run.hpp"
 
@@ -60,35 +62,40 @@ template <class Run>
 void advance(Run& r, const scenes::couette_run_plan& plan, const std::string& checkpoint_file,
              std::uint64_t checkpoint_every, std::optional<io::vtp_series>& frames, std::uint64_t frame_every) {
   const std::uint64_t report_every = std::max<std::uint64_t>(1, r.shear_steps / 20);
-  if (frames && r.shear_step < r.shear_steps && r.shear_step % frame_every == 0)
-    frames->write(r.sim, r.shear_step / frame_every);
+  // (over ranks each frame is gathered on rank 0, which writes it: parallel/whole_system.hpp)
+  auto frame = [&](std::uint64_t k) { parallel::with_whole_system(r.sim, [&](const auto& s) { frames->write(s, k); }); };
+  if (frames && r.shear_step < r.shear_steps && r.shear_step % frame_every == 0) frame(r.shear_step / frame_every);
   r.advance([&](const Run& s) {
     if (rank == 0 && s.shear_step % report_every == 0)
       std::cerr << "t = " << static_cast<double>(s.shear_step) * s.sim.dt << " / " << plan.time << "  max overlap "
                 << s.sim.max_overlap << '\n';
     if (checkpoint_every > 0 && !checkpoint_file.empty() && s.shear_step % checkpoint_every == 0) s.save(checkpoint_file);
-    if (frames && s.shear_step % frame_every == 0) frames->write(s.sim, s.shear_step / frame_every);
+    if (frames && s.shear_step % frame_every == 0) frame(s.shear_step / frame_every);
   });
   if (!checkpoint_file.empty()) r.save(checkpoint_file);
 }
 
-/// The final particle and contact files (after the report: the run is over).
+/// The final particle and contact files (after the report: the run is over), from the whole
+/// system (over several ranks a copy gathered on rank 0, which writes them).
 template <class Run>
 void write_outputs(Run& st, const outputs& out) {
+  if (out.vtk_file.empty() && out.contacts_file.empty()) return;
   const double t_star = st.sampler.t_star;
-  if (out.vtk_file.ends_with(".vtp")) {
-    io::write_vtp(out.vtk_file, st.sim, {t_star});
-  } else if (!out.vtk_file.empty()) {
-    std::vector<std::uint32_t> count;
-    std::vector<double> fraction;
-    io::particle_contact_counts(st.sim, t_star, count, fraction);
-    std::ofstream os(out.vtk_file);
-    if (!os) throw io_error("--vtk: cannot open '" + out.vtk_file + "' for writing");
-    io::write_vtk(os, st.sim.parts, st.sim.box, st.sim.step, st.sim.time, {{"enduring_fraction", fraction}});
-    os.close();
-    if (!os) throw io_error("--vtk: writing '" + out.vtk_file + "' failed");
-  }
-  if (!out.contacts_file.empty()) io::write_contacts_vtp(out.contacts_file, st.sim, {t_star, true});
+  parallel::with_whole_system(st.sim, [&](auto& sim) {
+    if (out.vtk_file.ends_with(".vtp")) {
+      io::write_vtp(out.vtk_file, sim, {t_star});
+    } else if (!out.vtk_file.empty()) {
+      std::vector<std::uint32_t> count;
+      std::vector<double> fraction;
+      io::particle_contact_counts(sim, t_star, count, fraction);
+      std::ofstream os(out.vtk_file);
+      if (!os) throw io_error("--vtk: cannot open '" + out.vtk_file + "' for writing");
+      io::write_vtk(os, sim.parts, sim.box, sim.step, sim.time, {{"enduring_fraction", fraction}});
+      os.close();
+      if (!os) throw io_error("--vtk: writing '" + out.vtk_file + "' failed");
+    }
+    if (!out.contacts_file.empty()) io::write_contacts_vtp(out.contacts_file, sim, {t_star, true});
+  });
 }
 
 /// One run of either system type (open-top slice or closed gap): build or resume, shear, report.
@@ -101,9 +108,11 @@ void run(const scenes::couette_slice_params& p, const scenes::couette_run_plan& 
   if (resume_file.empty()) {
     r.emplace(p, plan, rank == 0 ? &std::cerr : nullptr, [&](const System& settled) {
       if (lammps_data.empty()) return;
-      std::ofstream os(lammps_data);
-      if (!os) throw io_error("--lammps-data: cannot open " + lammps_data);
-      io::write_lammps_data(os, settled.parts, settled.box, "rheodem couette_slice, settled, walls at rest");
+      parallel::with_whole_system(settled, [&](const auto& whole) {  // every rank calls it
+        std::ofstream os(lammps_data);
+        if (!os) throw io_error("--lammps-data: cannot open " + lammps_data);
+        io::write_lammps_data(os, whole.parts, whole.box, "rheodem couette_slice, settled, walls at rest");
+      });
     });
   } else {
     r.emplace(p, plan, resume_file, [](const char* name, double saved, double given) {
@@ -215,10 +224,6 @@ int main(int argc, char** argv) {
   out.contacts_file = args.get_string("--contacts", "");
   if (args.has("--contacts") && (out.contacts_file.size() <= 4 || !out.contacts_file.ends_with(".vtp")))
     args.fail("--contacts = '" + out.contacts_file + "': must be a FILE.vtp");
-
-  if (world_ranks() > 1)
-    for (const char* f : {"--vtk", "--contacts", "--lammps-data"})
-      if (args.has(f)) args.fail(std::string(f) + ": not supported over several MPI ranks yet (run it on one)");
 
   try {
     const bool json = args.has("--json");

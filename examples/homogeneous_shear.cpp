@@ -33,9 +33,9 @@
 // MPI (built with -DRHEODEM_MPI=ON): `mpirun -np N homogeneous_shear ...` runs the same scene over
 // N ranks in slabs along z (parallel/slab_domain.hpp) and prints the same report, with
 // "ranks": N, from rank 0; one rank, with or without mpirun, gives the digits of the build without
-// MPI. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. The
-// per-particle files (--vtk, --dump, --contacts) are refused over several ranks for now;
-// --profile and --series are written by rank 0.
+// MPI. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. Rank 0
+// writes every file: the per-particle ones (--vtk, --dump, --contacts) from a copy of the whole
+// system gathered by particle id, the same files as one process writes for the same state.
 //
 // Structure: all the run's state lives in shear_run<Law, Integrator> (simulation + sampler +
 // averages + the step counters of both phases), and main() is parse → set up → advance the
@@ -58,6 +58,7 @@
 #include "rheodem/io/json.hpp"
 #include "rheodem/io/lammps_dump.hpp"
 #include "rheodem/io/vtk.hpp"
+#include "rheodem/parallel/whole_system.hpp"
 #include "rheodem/io/vtp.hpp"
 #include "mpi_support.hpp"
 #include "rheodem/scenes/shear_run.hpp"
@@ -97,9 +98,12 @@ void advance(Run& r, const options& o, std::optional<io::vtp_series>& frames) {
   // periodic checkpoints (observers run after the step's samples have been taken)
   auto checkpoint = every(o.checkpoint_file.empty() ? 0 : o.checkpoint_every, [&](const sim_t&) { r.save(o.checkpoint_file); });
   // the .vtp series: state only (no samples), so the trajectory is the one without it
-  auto snapshots = every(frames ? o.vtk_every : 0, [&](const sim_t& s) { frames->write(s, s.step / o.vtk_every); });
-  if (frames && r.sim.step < r.total_steps() && r.sim.step % o.vtk_every == 0)
-    frames->write(r.sim, r.sim.step / o.vtk_every);  // the first frame
+  // (over ranks each frame is gathered on rank 0, which writes it: parallel/whole_system.hpp)
+  auto frame = [&] {
+    parallel::with_whole_system(r.sim, [&](const auto& s) { frames->write(s, s.step / o.vtk_every); });
+  };
+  auto snapshots = every(frames ? o.vtk_every : 0, [&](const sim_t&) { frame(); });
+  if (frames && r.sim.step < r.total_steps() && r.sim.step % o.vtk_every == 0) frame();  // the first frame
   r.advance(progress, checkpoint, snapshots);
   if (!o.checkpoint_file.empty()) r.save(o.checkpoint_file);  // and always at the end
 }
@@ -133,36 +137,42 @@ void report(const Run& r, const options& o) {
 
 template <class Run>
 void write_files(Run& r, const options& o) {
-  if (rank != 0) return;  // over MPI only the averaged files are allowed, and rank 0 has them all
   auto open = [](const std::string& name) {
     std::ofstream f(name);
     if (!f) throw io_error("cannot open '" + name + "' for writing");
     return f;
   };
-  if (!o.profile_file.empty()) {
+  if (rank == 0 && !o.profile_file.empty()) {  // averages: every rank holds them, rank 0 writes
     auto f = open(o.profile_file);
     io::write_profile_csv(f, measure::slabs_of(r.sim.box, 1, o.run.slabs), r.averages.profile());
   }
-  if (!o.series_file.empty()) {
+  if (rank == 0 && !o.series_file.empty()) {
     auto f = open(o.series_file);
     io::write_time_series_csv(f, r.averages);
   }
-  if (o.vtk_file.ends_with(".vtp")) io::write_vtp(o.vtk_file, r.sim, {r.sampler.t_star()});  // XML PolyData
-  if (!o.contacts_file.empty()) io::write_contacts_vtp(o.contacts_file, r.sim, {r.sampler.t_star(), true});
   const bool legacy_vtk = !o.vtk_file.empty() && !o.vtk_file.ends_with(".vtp");
-  if (legacy_vtk || !o.dump_file.empty()) {
-    r.sim.refresh_samples();  // current samples for the enduring fractions (the state is untouched)
-    r.sampler(r.sim);
-    const auto& fr = r.sampler.enduring_fraction();
+  if (o.vtk_file.empty() && o.dump_file.empty() && o.contacts_file.empty()) return;
+  // Per-particle files: from the whole system (over several ranks a copy gathered on rank 0).
+  const double t_star = r.sampler.t_star();
+  parallel::with_whole_system(r.sim, [&](auto& s) {
+    if (o.vtk_file.ends_with(".vtp")) io::write_vtp(o.vtk_file, s, {t_star});  // XML PolyData
+    if (!o.contacts_file.empty()) io::write_contacts_vtp(o.contacts_file, s, {t_star, true});
+    if (!legacy_vtk && o.dump_file.empty()) return;
+    s.refresh_samples();  // current samples for the enduring fractions (the state is untouched)
+    auto so = r.sampler.options();
+    so.t_star = t_star;
+    measure::sampler<std::decay_t<decltype(s)>> sampler(so);
+    sampler(s);
+    const auto& fr = sampler.enduring_fraction();
     if (legacy_vtk) {
       auto f = open(o.vtk_file);
-      io::write_vtk(f, r.sim.parts, r.sim.box, r.sim.step, r.sim.time, {{"enduring_fraction", fr}});
+      io::write_vtk(f, s.parts, s.box, s.step, s.time, {{"enduring_fraction", fr}});
     }
     if (!o.dump_file.empty()) {
       auto f = open(o.dump_file);
-      io::write_lammps_dump(f, r.sim.parts, r.sim.box, r.sim.step, r.sim.time, {{"enduring_fraction", fr}});
+      io::write_lammps_dump(f, s.parts, s.box, s.step, s.time, {{"enduring_fraction", fr}});
     }
-  }
+  });
 }
 
 }  // namespace
@@ -244,9 +254,6 @@ int main(int argc, char** argv) {
     if (o.run.protocol.pressure > 0) args.fail("--oscillate and --pressure: choose one protocol");
     o.run.protocol.amplitude = a, o.run.protocol.omega = w;
   }
-  if (world_ranks() > 1)
-    for (const char* f : {"--vtk", "--dump", "--contacts"})
-      if (args.has(f)) args.fail(std::string(f) + ": not supported over several MPI ranks yet (run it on one)");
   // Default one thread: the force loop scales, but on a shared or small machine OpenMP barriers in
   // the per-step particle loops can cost far more than they save (measured: 80x slower with 2
   // threads on a loaded 2-core machine at N = 393). Ask for threads explicitly.

@@ -52,6 +52,11 @@ if(RHEODEM_MPI)
                                           $<TARGET_FILE:couette_slice>)
     set_tests_properties(mpi_cli_couette PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT
       "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    # the per-particle files over ranks (gathered on rank 0) against one process's, read by VTK
+    add_test(NAME mpi_cli_files COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/cli_files.sh ${MPIEXEC_PROGRAM}
+                                        $<TARGET_FILE:homogeneous_shear> $<TARGET_FILE:couette_slice>)
+    set_tests_properties(mpi_cli_files PROPERTIES TIMEOUT 600 PROCESSORS 2 ENVIRONMENT
+      "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endif()
 endif()
 

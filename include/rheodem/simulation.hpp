@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -70,6 +71,9 @@ public:
   using integrator_type = Integrator;
   using features_type = Features;
   using domain_type = Domain;
+  /// The same system on one process (checkpoints and per-particle files of a distributed run are
+  /// written from such a copy: parallel/whole_system.hpp).
+  using single_process = simulation<Law, Boundary, Integrator, Features>;
   using record = neighbor::contact_record<typename Law::template history<double>, Features::track_age>;
   using wall_type = boundary::basic_plane_wall<typename Law::params>;
   static constexpr std::size_t n_walls = Features::walls;
@@ -172,8 +176,10 @@ public:
     lap(&step_timers::force);
     integrator.post_force(parts, box, dt);
     lap(&step_timers::integrate);
-    check_step();
-    if (guard_every > 0 && step % static_cast<std::uint64_t>(guard_every) == 0) check_finite();
+    guard_all_ranks([&] {
+      check_step();
+      if (guard_every > 0 && step % static_cast<std::uint64_t>(guard_every) == 0) check_finite();
+    });
     lap(&step_timers::guard);
     if constexpr (decltype(timers)::enabled) ++timers.steps;
   }
@@ -433,6 +439,31 @@ private:
     parts.permute(order);
     integrator.permute(order);
     if constexpr (n_walls > 0) integrate::detail::permute_array(wall_records, order);
+  }
+
+  /// The blow-up guards over ranks: each rank checks the particles it holds, and a failure on any
+  /// rank is thrown on every rank, with the message of the lowest failing rank (one reduction per
+  /// step), so that no rank waits in the next exchange for one that has stopped. One process:
+  /// the guards as they are.
+  template <class Guards>
+  void guard_all_ranks(Guards&& guards) const {
+    if constexpr (Domain::distributed) {
+      std::string message;
+      try {
+        guards();
+      } catch (const instability_error& e) {
+        message = e.what();
+      }
+      const int from = domain.first_rank_with(!message.empty());
+      if (from >= 0) {
+        message = domain.broadcast(message, from);
+        rheodem::detail::message_builder os;
+        os << message << " [on MPI rank " << from << " of " << domain.ranks() << "]";
+        throw instability_error(os.str());
+      }
+    } else {
+      guards();
+    }
   }
 
   /// Distributed with an integrator whose drift velocities are its own (Gear, leapfrog): the

@@ -512,6 +512,40 @@ TEST_CASE_TEMPLATE("slab domain: ranks that own no particle", I, integrate::velo
   }
 }
 
+TEST_CASE("slab domain: a blow-up on one rank stops every rank, with its message") {
+  // The per-step guards look at the particles a rank holds; a rank that stopped alone would leave
+  // the others waiting in the next exchange. One particle of the dilute cluster of the case above
+  // is sent off into the empty part of the box at 0.6 d per step (the guard's bound is 0.5 d), and
+  // then one gets a non-finite velocity: every rank must throw, naming the particle.
+  using pmpi = simulation<law, boundary::periodic_box, integrate::velocity_verlet, feats, parallel::slab_domain>;
+  for (int kind : {0, 1}) {
+    CAPTURE(kind);
+    pmpi s;
+    s.box = boundary::periodic_box({0, 0, 0}, {6, 6, 24});
+    s.contact = scenes::homogeneous_shear_contact<law>(scenes::homogeneous_shear_params{});
+    s.nlist.skin = 0.3;
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j)
+        for (int k = 0; k < 2; ++k) s.parts.add({0.6 + 1.05 * i, 0.6 + 1.05 * j, 11.5 + 1.02 * k}, 0.5, 1.0, {});
+    s.dt = s.collision_time() / 50;
+    s.initialize();
+    for (int k = 0; k < 10; ++k) s.advance();
+    const std::uint32_t victim = 49;  // the top layer's last particle: nothing above it
+    for (std::size_t i = 0; i < s.parts.n_owned(); ++i)
+      if (s.parts.id[i] == victim) s.parts.velocity[i] = kind == 0 ? vec3{0, 0, 0.6 / s.dt} : vec3{std::nan(""), 0, 0};
+    std::string what;
+    try {
+      s.advance();
+    } catch (const instability_error& e) {
+      what = e.what();
+    }
+    CAPTURE(what);
+    CHECK(what.find(kind == 0 ? "kinetic energy explosion" : "non-finite position") != std::string::npos);
+    CHECK(what.find("particle id 49") != std::string::npos);
+    s.domain.barrier();  // every rank got here: none waits for another
+  }
+}
+
 TEST_CASE_TEMPLATE("slab domain: integrators with their own state (leapfrog, Gear) over ranks", I, integrate::leapfrog,
                    integrate::gear) {
   // Leapfrog keeps half-step velocities, Gear its scaled derivatives; both advance the contacts'

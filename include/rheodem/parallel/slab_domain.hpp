@@ -26,7 +26,7 @@
 //    the cross pairs twice, which for slabs a few cutoffs thick is a few per cent.
 //  * Contact history travels: a migrating particle takes the records of all its contacts (the
 //    id-keyed table of the rebuild), and its new owner adds those it does not hold already.
-//  * Reductions (the rebuild decision, the overlap guard, the stability check, the law's reach)
+//  * Reductions (the rebuild decision, the overlap and blow-up guards, the stability check, the law's reach)
 //    make every rank take the same decision.
 //
 // Communication is one all-to-all per rebuild (migration, ghosts) and per step (ghost refresh):
@@ -115,6 +115,21 @@ public:
     detail::mpi_check(MPI_Allreduce(&x, &r, 1, MPI_DOUBLE, MPI_SUM, comm_), "MPI_Allreduce");
     return r;
   }
+  /// The lowest rank for which `b` holds, or -1 if none (every rank gets the answer).
+  int first_rank_with(bool b) const {
+    const int P = ranks();
+    int v = b ? rank() : P, r = P;
+    detail::mpi_check(MPI_Allreduce(&v, &r, 1, MPI_INT, MPI_MIN, comm_), "MPI_Allreduce");
+    return r < P ? r : -1;
+  }
+  /// `text` as held by rank `root`, on every rank.
+  std::string broadcast(std::string text, int root) const {
+    unsigned long long n = text.size();
+    detail::mpi_check(MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, root, comm_), "MPI_Bcast");
+    text.resize(n);
+    if (n > 0) detail::mpi_check(MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, root, comm_), "MPI_Bcast");
+    return text;
+  }
   /// Element-wise sums over ranks, in place (the measurements' partial sums).
   void sum_in_place(double* x, std::size_t n) const {
     if (n > 0)
@@ -126,6 +141,7 @@ public:
   int owner(const Box& box, double c) const {
     const int P = ranks();
     const double lo = box.lo[axis_], L = box.hi[axis_] - box.lo[axis_];
+    if (!std::isfinite(c)) return 0;  // a blown-up particle: rank 0's guard names it
     const int r = static_cast<int>(std::floor((c - lo) / L * P));
     return std::clamp(r, 0, P - 1);
   }

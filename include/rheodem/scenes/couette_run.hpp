@@ -197,8 +197,7 @@ public:
     };
     if constexpr (distributed) {
       if (ranks() > 1) {
-        using serial_t = simulation<typename System::law_type, typename System::boundary_type,
-                                    typename System::integrator_type, typename System::features_type>;
+        using serial_t = typename System::single_process;
         const serial_t one = sim.domain.template gather_simulation<serial_t>(sim);
         if (sim.domain.rank() == 0) write(one);
         sim.domain.barrier();  // the file is complete when save() returns on any rank

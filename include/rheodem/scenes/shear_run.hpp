@@ -183,7 +183,7 @@ public:
   void save(const std::string& file) const {
     if constexpr (Domain::distributed) {
       if (ranks() > 1) {  // the whole system, gathered on rank 0 into a single-process simulation
-        using serial_t = simulation<Law, boundary::lees_edwards, Integrator, features<>>;
+        using serial_t = typename sim_t::single_process;
         const serial_t one = sim.domain.template gather_simulation<serial_t>(sim);
         if (sim.domain.rank() == 0)
           io::save_checkpoint(file, one, io::named("avg", averages), io::named("packing", packing),
