@@ -1,5 +1,6 @@
 // rheodem/parallel/mpi_exchange.hpp — the few MPI operations the domain decomposition needs:
-// reductions, and an all-to-all exchange of byte buffers (one per destination rank).
+// reductions, an all-to-all exchange of byte buffers (one per destination rank) and the
+// neighbour-only exchange of the per-step ghost refresh.
 //
 // Only this header and parallel/slab_domain.hpp include <mpi.h>; a build without
 // RHEODEM_MPI never sees them.
@@ -71,6 +72,37 @@ inline std::vector<char> all_to_all(MPI_Comm comm, const std::vector<std::vector
                     "MPI_Alltoallv");
   if (from) *from = recv_at;
   return recv;
+}
+
+/// The exchange of a ghost refresh, where every rank knows what each source sends (`known`, in
+/// bytes): point-to-point messages to and from only the ranks with something to exchange (the
+/// neighbours of a slab, not all P ranks), straight from and into the caller's buffers (`in`
+/// keeps its capacity from step to step: no allocation per step). `in` gets what arrives,
+/// concatenated in rank order, as all_to_all gives it.
+inline void neighbour_exchange(MPI_Comm comm, const std::vector<std::vector<char>>& out, const std::vector<int>& known,
+                               std::vector<char>& in, std::vector<MPI_Request>& requests) {
+  const int P = static_cast<int>(out.size());
+  std::size_t total = 0;
+  for (int r = 0; r < P; ++r) total += static_cast<std::size_t>(known[r]);
+  in.resize(total);
+  requests.clear();
+  constexpr int tag = 0x52484f;  // any fixed tag: one message per pair and exchange, completed before the next
+  std::size_t at = 0;
+  for (int r = 0; r < P; ++r) {
+    if (known[r] > 0) {
+      requests.emplace_back();
+      detail::mpi_check(MPI_Irecv(in.data() + at, known[r], MPI_BYTE, r, tag, comm, &requests.back()), "MPI_Irecv");
+    }
+    at += static_cast<std::size_t>(known[r]);
+  }
+  for (int r = 0; r < P; ++r)
+    if (!out[r].empty()) {
+      requests.emplace_back();
+      detail::mpi_check(MPI_Isend(out[r].data(), static_cast<int>(out[r].size()), MPI_BYTE, r, tag, comm, &requests.back()),
+                        "MPI_Isend");
+    }
+  if (!requests.empty())
+    detail::mpi_check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
 }
 
 }  // namespace rheodem::parallel

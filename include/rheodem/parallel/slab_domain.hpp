@@ -29,10 +29,10 @@
 //  * Reductions (the rebuild decision, the overlap and blow-up guards, the stability check, the law's reach)
 //    make every rank take the same decision.
 //
-// Communication is one all-to-all per rebuild (migration, ghosts) and per step (ghost refresh):
-// simple and exact for any rank count and any slab thickness (a slab thinner than a cutoff
-// receives ghosts from beyond its neighbours), O(P) messages per rank; a neighbour-only exchange
-// is the next step for many ranks.
+// Communication: one all-to-all per rebuild (migration, ghosts), simple and exact for any rank
+// count and slab thickness (a slab thinner than a cutoff receives ghosts from beyond its
+// neighbours); per step, the ghost refresh goes point to point between the ranks that exchange
+// ghosts only (the counts are fixed at the rebuild).
 //  * Walls (the Couette slice): every rank applies every wall to its owned particles; a particle's
 //    wall records are rows of its own arrays and migrate with it; the wall forces are summed over
 //    the ranks each step, so every rank holds the total force on each wall.
@@ -439,7 +439,11 @@ public:
       stats_.refresh_bytes += out[r].size();
       refresh_in_[r] = ghosts_from_[r] * static_cast<int>(record_bytes);
     }
-    const std::vector<char> in = exchange(out, nullptr, &refresh_in_);  // the counts are known
+    // the counts are known: messages to and from the ranks with ghosts only
+    const double t0 = MPI_Wtime();
+    neighbour_exchange(comm_, out, refresh_in_, refresh_recv_, requests_);
+    stats_.comm_seconds += MPI_Wtime() - t0;
+    const std::vector<char>& in = refresh_recv_;
     std::size_t at = 0;
     for (std::size_t g = p.n_owned(); g < p.size(); ++g) {
       p.position[g] = take<vec3>(in.data(), at);
@@ -457,10 +461,9 @@ private:
     p.for_each_array([&](const auto& a) { b += sizeof(typename std::decay_t<decltype(a)>::value_type); });
     return b;
   }
-  std::vector<char> exchange(const std::vector<std::vector<char>>& out, std::vector<int>* from = nullptr,
-                             const std::vector<int>* known = nullptr) {
+  std::vector<char> exchange(const std::vector<std::vector<char>>& out, std::vector<int>* from = nullptr) {
     const double t0 = MPI_Wtime();
-    std::vector<char> in = all_to_all(comm_, out, from, known);
+    std::vector<char> in = all_to_all(comm_, out, from);
     stats_.comm_seconds += MPI_Wtime() - t0;
     return in;
   }
@@ -491,6 +494,8 @@ private:
   std::vector<int> ghosts_from_;                  // per rank: the ghosts its refreshes bring here
   std::vector<int> refresh_in_;                   // per rank: their bytes (scratch)
   std::vector<std::vector<char>> refresh_out_;
+  std::vector<char> refresh_recv_;
+  std::vector<MPI_Request> requests_;
   domain_statistics stats_;
 };
 
