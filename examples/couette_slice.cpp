@@ -39,8 +39,8 @@
 #include "rheodem/io/json.hpp"
 #include "rheodem/io/lammps_data.hpp"
 #include "rheodem/io/vtk.hpp"
-#include "rheodem/parallel/whole_system.hpp"
 #include "rheodem/io/vtp.hpp"
+#include "rheodem/parallel/whole_system.hpp"
 #include "rheodem/scenes/couette_run.hpp"
 
 namespace {

@@ -58,8 +58,8 @@
 #include "rheodem/io/json.hpp"
 #include "rheodem/io/lammps_dump.hpp"
 #include "rheodem/io/vtk.hpp"
-#include "rheodem/parallel/whole_system.hpp"
 #include "rheodem/io/vtp.hpp"
+#include "rheodem/parallel/whole_system.hpp"
 #include "mpi_support.hpp"
 #include "rheodem/scenes/shear_run.hpp"
 
