@@ -108,6 +108,62 @@ void start_from(Serial& one, Many& many, double strain) {
   continue_on_ranks(one, many);
 }
 
+/// The drifting box of the migration cases: sheared to strain 0.1 with a skin of 0.015 d (a
+/// rebuild every second step once drifting), then the whole box boosted by `drift` — a Galilean
+/// boost, so no force changes; leapfrog's half-step velocities are boosted with the particles'
+/// (Gear's state holds derivatives of order 2 and up only: boost-free).
+template <class Serial, class Many>
+void start_drifting(Serial& one, Many& many, vec3 drift) {
+  set_up(one, 7, 0.015);
+  set_up(many, 7, 0.015);
+  start_from(one, many, 0.1);
+  auto boost = [&](auto& s, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) s.parts.velocity[i] += drift;
+    if constexpr (std::is_same_v<typename Serial::integrator_type, integrate::leapfrog>) {
+      int k = 0;  // its first array: the half-step velocities
+      s.integrator.for_each_array([&](auto& a) {
+        if (k++ == 0)
+          for (std::size_t i = 0; i < std::min(n, a.size()); ++i) a[i] += drift;
+      });
+    }
+  };
+  boost(one, one.parts.size());
+  boost(many, many.parts.n_owned());
+}
+
+/// A dilute cluster of 50 particles, two layers across the middle of a tall periodic box (6 x 6
+/// x 24 d): with 4 or 8 ranks along z the upper ranks own nothing. Velocities of order 0.5
+/// (seeded) when `stirred`, at rest otherwise.
+template <class Sim>
+void dilute_cluster(Sim& s, bool stirred) {
+  s.box = boundary::periodic_box({0, 0, 0}, {6, 6, 24});
+  s.contact = scenes::homogeneous_shear_contact<law>(scenes::homogeneous_shear_params{});
+  s.nlist.skin = 0.3;
+  const counter_rng rng(7, 1);
+  auto cur = rng.make_cursor();
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 2; ++k) {
+        const vec3 v{cur.uniform() - 0.5, cur.uniform() - 0.5, 0.2 * (cur.uniform() - 0.5)};
+        s.parts.add({0.6 + 1.05 * i, 0.6 + 1.05 * j, 11.5 + 1.02 * k}, 0.5, 1.0, stirred ? v : vec3{});
+      }
+  s.dt = s.collision_time() / 50;
+}
+
+/// A checkpoint of the distributed run (the single-process image gathered on rank 0), on every
+/// rank.
+template <class Serial, class Many>
+std::vector<std::byte> checkpoint_image(const Many& many) {
+  const Serial gathered = many.domain.template gather_simulation<Serial>(many);
+  std::vector<std::byte> image;
+  if (world_rank() == 0) image = io::encode_checkpoint(gathered);
+  unsigned long long size = image.size();
+  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  image.resize(size);
+  MPI_Bcast(image.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  return image;
+}
+
 /// The pair vector of two copies of a particle, folded through the Lees–Edwards images (a
 /// particle wrapped on one side and not on the other differs by an image, not by physics).
 vec3 image_difference(const boundary::lees_edwards& b, vec3 d) {
@@ -288,12 +344,8 @@ TEST_CASE("slab domain: contact history travels with migrating particles") {
   // age, or its force differs at once.
   serial_sim one;
   mpi_sim many;
-  set_up(one, 7, 0.015);
-  set_up(many, 7, 0.015);
-  start_from(one, many, 0.1);
   const vec3 drift{0, 0, 50};
-  for (auto& v : one.parts.velocity) v += drift;
-  for (std::size_t i = 0; i < many.parts.n_owned(); ++i) many.parts.velocity[i] += drift;
+  start_drifting(one, many, drift);
   const std::size_t builds0 = one.nlist.builds;
   const double t0 = one.time;
   for (int k = 0; k < 300; ++k) {
@@ -421,13 +473,7 @@ TEST_CASE("slab domain: a checkpoint of a run over ranks resumes on any rank cou
     ref.advance();
     many.advance();
   }
-  const serial_sim gathered = many.domain.gather_simulation<serial_sim>(many);
-  std::vector<std::byte> image;
-  if (world_rank() == 0) image = io::encode_checkpoint(gathered);
-  unsigned long long size = image.size();
-  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
-  image.resize(size);
-  MPI_Bcast(image.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  const std::vector<std::byte> image = checkpoint_image<serial_sim>(many);
   serial_sim one;
   mpi_sim again;
   io::decode_checkpoint(image, one);
@@ -468,17 +514,7 @@ TEST_CASE_TEMPLATE("slab domain: ranks that own no particle", I, integrate::velo
   for (bool rising : {false, true}) {
     CAPTURE(rising);
     auto build = [&](auto& s) {
-      s.box = boundary::periodic_box({0, 0, 0}, {6, 6, 24});
-      s.contact = scenes::homogeneous_shear_contact<law>(scenes::homogeneous_shear_params{});
-      s.nlist.skin = 0.3;
-      const counter_rng rng(7, 1);
-      auto cur = rng.make_cursor();
-      for (int i = 0; i < 5; ++i)
-        for (int j = 0; j < 5; ++j)
-          for (int k = 0; k < 2; ++k)
-            s.parts.add({0.6 + 1.05 * i, 0.6 + 1.05 * j, 11.5 + 1.02 * k}, 0.5, 1.0,
-                        {cur.uniform() - 0.5, cur.uniform() - 0.5, 0.2 * (cur.uniform() - 0.5)});
-      s.dt = s.collision_time() / 50;
+      dilute_cluster(s, true);
       if (rising)
         for (auto& v : s.parts.velocity) v.z += 8.0 / (300 * s.dt);
     };
@@ -521,13 +557,7 @@ TEST_CASE("slab domain: a blow-up on one rank stops every rank, with its message
   for (int kind : {0, 1}) {
     CAPTURE(kind);
     pmpi s;
-    s.box = boundary::periodic_box({0, 0, 0}, {6, 6, 24});
-    s.contact = scenes::homogeneous_shear_contact<law>(scenes::homogeneous_shear_params{});
-    s.nlist.skin = 0.3;
-    for (int i = 0; i < 5; ++i)
-      for (int j = 0; j < 5; ++j)
-        for (int k = 0; k < 2; ++k) s.parts.add({0.6 + 1.05 * i, 0.6 + 1.05 * j, 11.5 + 1.02 * k}, 0.5, 1.0, {});
-    s.dt = s.collision_time() / 50;
+    dilute_cluster(s, false);
     s.initialize();
     for (int k = 0; k < 10; ++k) s.advance();
     const std::uint32_t victim = 49;  // the top layer's last particle: nothing above it
@@ -574,24 +604,8 @@ TEST_CASE_TEMPLATE("slab domain: integrators with their own state (leapfrog, Gea
   }
   serial_t one;
   mpi_t many;
-  set_up(one, 7, 0.015);
-  set_up(many, 7, 0.015);
-  start_from(one, many, 0.1);
   const vec3 drift{0, 0, 50};
-  for (auto& v : one.parts.velocity) v += drift;
-  for (std::size_t i = 0; i < many.parts.n_owned(); ++i) many.parts.velocity[i] += drift;
-  // The integrators' velocity state is lab-frame-like too: the same boost, so the physics is the
-  // unboosted scene's on both sides.
-  auto boost_state = [&](auto& integ, std::size_t n) {
-    if constexpr (std::is_same_v<I, integrate::leapfrog>) {
-      int k = 0;
-      integ.for_each_array([&](auto& a) { if (k++ == 0) for (std::size_t i = 0; i < std::min(n, a.size()); ++i) a[i] += drift; });
-    } else {
-      (void)integ, (void)n;  // Gear's state holds derivatives of order >= 2 only: boost-free
-    }
-  };
-  boost_state(one.integrator, one.parts.size());
-  boost_state(many.integrator, many.parts.n_owned());
+  start_drifting(one, many, drift);
   const std::size_t builds0 = one.nlist.builds;
   const double t0 = one.time;
   for (int k = 0; k < 300; ++k) {
@@ -607,13 +621,7 @@ TEST_CASE_TEMPLATE("slab domain: integrators with their own state (leapfrog, Gea
   check_same_state(c);
   if (world_rank() == 0) MESSAGE(std::string(I::name) << ", ranks " << world_size() << ", drifting: migrations " << migrated << ", max |dx| " << c.position);
   // (3) the checkpoint
-  const serial_t gathered = many.domain.template gather_simulation<serial_t>(many);
-  std::vector<std::byte> image;
-  if (world_rank() == 0) image = io::encode_checkpoint(gathered);
-  unsigned long long size = image.size();
-  MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
-  image.resize(size);
-  MPI_Bcast(image.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD);
+  const std::vector<std::byte> image = checkpoint_image<serial_t>(many);
   mpi_t again;
   io::decode_checkpoint(image, again);
   again.domain.distribute_loaded(again);
