@@ -485,13 +485,7 @@ TEST_CASE("slab domain: a checkpoint of a run over ranks resumes on any rank cou
     one.advance();
     again.advance();
   }
-  const comparison c1 = compare(ref, again);  // resumed on the ranks
-  CHECK(c1.position < 1e-8);
-  CHECK(c1.velocity < 1e-8);
-  CHECK(c1.missing_contacts == 0);
-  CHECK(c1.extra_contacts == 0);
-  CHECK(c1.ut < 1e-8);
-  CHECK(c1.age < 1e-12);
+  check_same_state(compare(ref, again));  // resumed on the ranks
   double worst = 0;  // resumed on one process
   std::vector<std::size_t> at(ref.parts.size());
   for (std::size_t i = 0; i < ref.parts.size(); ++i) at[ref.parts.id[i]] = i;

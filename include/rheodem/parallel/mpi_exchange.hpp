@@ -51,15 +51,13 @@ inline void mpi_check(int rc, const char* what) {
 
 /// Buffers out[r] go to rank r; the result holds what every rank sent here, concatenated in
 /// rank order (so the order of what arrives does not depend on timing), with `from` (optional)
-/// receiving the byte offsets of each source's part (size ranks + 1). `known` (optional): the
-/// byte counts each source sends, where the caller knows them (saves the exchange of counts).
+/// receiving the byte offsets of each source's part (size ranks + 1).
 inline std::vector<char> all_to_all(MPI_Comm comm, const std::vector<std::vector<char>>& out,
-                                    std::vector<int>* from = nullptr, const std::vector<int>* known = nullptr) {
+                                    std::vector<int>* from = nullptr) {
   const int P = static_cast<int>(out.size());
   std::vector<int> send_n(P), recv_n(P), send_at(P + 1, 0), recv_at(P + 1, 0);
   for (int r = 0; r < P; ++r) send_n[r] = static_cast<int>(out[r].size());
-  if (known) recv_n = *known;
-  else detail::mpi_check(MPI_Alltoall(send_n.data(), 1, MPI_INT, recv_n.data(), 1, MPI_INT, comm), "MPI_Alltoall");
+  detail::mpi_check(MPI_Alltoall(send_n.data(), 1, MPI_INT, recv_n.data(), 1, MPI_INT, comm), "MPI_Alltoall");
   for (int r = 0; r < P; ++r) {
     send_at[r + 1] = send_at[r] + send_n[r];
     recv_at[r + 1] = recv_at[r] + recv_n[r];

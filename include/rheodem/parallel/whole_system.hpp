@@ -6,7 +6,8 @@
 // On one process (or one rank) `whole` is `sim` itself. Over several ranks it is a single-process
 // copy of the system gathered on rank 0 by particle id (slab_domain::gather_simulation: owned
 // particles, contact records, wall records, integrator state, a list built afresh), and the
-// function runs on rank 0 only. Collective over the ranks: every rank must call it. The files
+// function runs on rank 0 only; every rank returns when it has finished (a barrier: a file written
+// by it is complete on return). Collective over the ranks: every rank must call it. The files
 // any writer makes from the copy are those of one process with the same state (its particles in
 // its own sorted order, which the files carry as ids). Needs no MPI for single_domain.
 #pragma once
@@ -19,6 +20,7 @@ void with_whole_system(Sim& sim, F&& f) {
     if (sim.domain.ranks() > 1) {
       auto whole = sim.domain.template gather_simulation<typename Sim::single_process>(sim);
       if (sim.domain.rank() == 0) f(whole);
+      sim.domain.barrier();
       return;
     }
   }

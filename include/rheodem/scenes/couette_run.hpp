@@ -29,6 +29,7 @@
 #include "rheodem/io/checkpoint.hpp"
 #include "rheodem/io/json.hpp"
 #include "rheodem/measure/couette_measurements.hpp"
+#include "rheodem/parallel/whole_system.hpp"
 #include "rheodem/run.hpp"
 #include "rheodem/scenes/couette_slice.hpp"
 #include "rheodem/scenes/shear_run.hpp"  // require_same_parameters
@@ -195,16 +196,7 @@ public:
                           io::named("settle", settle), io::named("shear_step", shear_step),
                           io::named("sampler", sampler), io::named("series", series));
     };
-    if constexpr (distributed) {
-      if (ranks() > 1) {
-        using serial_t = typename System::single_process;
-        const serial_t one = sim.domain.template gather_simulation<serial_t>(sim);
-        if (sim.domain.rank() == 0) write(one);
-        sim.domain.barrier();  // the file is complete when save() returns on any rank
-        return;
-      }
-    }
-    write(sim);
+    parallel::with_whole_system(sim, write);
   }
 
   /// Particles in the whole system (over every rank; a collective there).

@@ -35,6 +35,7 @@
 #include "rheodem/measure/oscillation.hpp"
 #include "rheodem/measure/sampler.hpp"
 #include "rheodem/measure/time_average.hpp"
+#include "rheodem/parallel/whole_system.hpp"
 #include "rheodem/run.hpp"
 #include "rheodem/scenes/homogeneous_shear.hpp"
 #include "rheodem/scenes/pressure_control.hpp"
@@ -181,20 +182,11 @@ public:
   /// Save the complete state: the simulation plus the averages, the packing report, the scene and
   /// the protocol (a resumed run must use the same ones).
   void save(const std::string& file) const {
-    if constexpr (Domain::distributed) {
-      if (ranks() > 1) {  // the whole system, gathered on rank 0 into a single-process simulation
-        using serial_t = typename sim_t::single_process;
-        const serial_t one = sim.domain.template gather_simulation<serial_t>(sim);
-        if (sim.domain.rank() == 0)
-          io::save_checkpoint(file, one, io::named("avg", averages), io::named("packing", packing),
-                              io::named("scene", scene_), io::named("protocol", protocol()),
-                              io::named("oscillation.response", response));
-        sim.domain.barrier();  // the file is complete when save() returns on any rank
-        return;
-      }
-    }
-    io::save_checkpoint(file, sim, io::named("avg", averages), io::named("packing", packing), io::named("scene", scene_),
-                        io::named("protocol", protocol()), io::named("oscillation.response", response));
+    // over several ranks the whole system, gathered on rank 0 into a single-process simulation
+    parallel::with_whole_system(sim, [&](const auto& s) {
+      io::save_checkpoint(file, s, io::named("avg", averages), io::named("packing", packing), io::named("scene", scene_),
+                          io::named("protocol", protocol()), io::named("oscillation.response", response));
+    });
   }
 
   /// Particles in the whole system (over every rank).
