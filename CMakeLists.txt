@@ -13,7 +13,7 @@ option(RHEODEM_USE_OPENMP "Parallelise the force loop, neighbour build and integ
 option(RHEODEM_SANITIZE "Build tests with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(RHEODEM_BUILD_FUZZ "Build the libFuzzer targets (clang++ only)" OFF)
 option(RHEODEM_BUILD_PYTHON "Build the Python module rheodem (pybind11) into <build>/python (docs/python.md)" OFF)
-option(RHEODEM_MPI "MPI domain decomposition (parallel/slab_domain.hpp): the rheodem::mpi target and the MPI tests; a build without it needs no MPI" OFF)
+option(RHEODEM_MPI "MPI domain decomposition (parallel/grid_domain.hpp): the rheodem::mpi target and the MPI tests; a build without it needs no MPI" OFF)
 option(RHEODEM_NATIVE "Compile the project's own targets for this machine's CPU (-march=native: wider SIMD lanes in the batched force loop; binaries are not portable)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -19,7 +19,7 @@
 // this program parses the flags and adds its observers: progress, checkpoints and files.
 //
 // MPI (built with -DRHEODEM_MPI=ON): `mpirun -np N couette_slice ...` runs the same scene over N
-// ranks in slabs along x (parallel/slab_domain.hpp; the walls act on every rank's particles and
+// ranks in a grid of sub-domains across x and y (parallel/grid_domain.hpp; the walls act on every rank's particles and
 // their forces are summed over the ranks) and prints the same report, with "ranks": N, from rank
 // 0. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. Rank 0
 // writes the per-particle files (--vtk, --contacts, --lammps-data) from a copy of the whole system

@@ -31,7 +31,7 @@
 // Progress (strain, ETA) goes to stderr at most every 2 s; results to stdout.
 //
 // MPI (built with -DRHEODEM_MPI=ON): `mpirun -np N homogeneous_shear ...` runs the same scene over
-// N ranks in slabs along z (parallel/slab_domain.hpp) and prints the same report, with
+// N ranks in a grid of sub-domains chosen for the box (parallel/grid_domain.hpp) and prints the same report, with
 // "ranks": N, from rank 0; one rank, with or without mpirun, gives the digits of the build without
 // MPI. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. Rank 0
 // writes every file: the per-particle ones (--vtk, --dump, --contacts) from a copy of the whole

@@ -1,7 +1,7 @@
 // examples/mpi_support.hpp — what the example programs need to run under mpirun.
 //
-// Built with -DRHEODEM_MPI=ON, a program runs its scene over the ranks of MPI_COMM_WORLD in slabs
-// (parallel/slab_domain.hpp), or, with nothing to decompose, on rank 0 alone; without it the same
+// Built with -DRHEODEM_MPI=ON, a program runs its scene over the ranks of MPI_COMM_WORLD in a grid
+// of sub-domains chosen for its box (parallel/grid_domain.hpp), or, with nothing to decompose, on rank 0 alone; without it the same
 // names give one process and need no MPI.
 #pragma once
 
@@ -9,13 +9,13 @@
 
 #include "rheodem/core/domain.hpp"
 #ifdef RHEODEM_MPI
-#include "rheodem/parallel/slab_domain.hpp"
+#include "rheodem/parallel/grid_domain.hpp"
 #endif
 
 namespace examples_mpi {
 
 #ifdef RHEODEM_MPI
-using domain_t = rheodem::parallel::slab_domain;
+using domain_t = rheodem::parallel::grid_domain;
 /// MPI for the whole program: started first, finalized at exit (also after a usage error).
 /// Returns this process's rank.
 inline int start_mpi(int& argc, char**& argv) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tests/mpi/cli_couette.sh MPIRUN COUETTE_SLICE — the Couette example over ranks (slabs along x):
+# tests/mpi/cli_couette.sh MPIRUN COUETTE_SLICE — the Couette example over ranks (a grid across x, y):
 # a run to t = 0.4 on 2 ranks writes a checkpoint, which resumes to t = 0.8 on 3 ranks and on one
 # process; both reports must equal the uninterrupted 2-rank run to 0.8 within 1e-7 relative
 # (the same settle: a rank count repeats its trajectory; the redistribution's round-off grows
@@ -20,7 +20,8 @@ import json, math, sys
 w = sys.argv[1]
 full = json.load(open(f"{w}/full.json"))
 bad = 0
-ok = full["ranks"] == 2 and full["mpi"]["slab_axis"] == 0 and full["mpi"]["ghost_fraction"] > 0
+grid = full["mpi"]["rank_grid"]  # cut across x and y, never along z (the empty space above the bed)
+ok = full["ranks"] == 2 and sorted(grid) == [1, 1, 2] and grid[2] == 1 and full["mpi"]["ghost_fraction"] > 0
 print(("ok  " if ok else "FAIL") + f" the 2-rank report: ranks {full['ranks']}, mpi {full['mpi']}")
 bad += not ok
 keys = ("wall_shear_stress", "wall_normal_stress", "stress_ratio", "bed_height", "bed_top",

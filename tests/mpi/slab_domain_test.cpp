@@ -16,6 +16,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -24,11 +25,13 @@
 #include <utility>
 #include <vector>
 
+#include "rheodem/contact/jkr.hpp"
 #include "rheodem/contact/spring_dashpot.hpp"
 #include "rheodem/integrate/gear.hpp"
 #include "rheodem/integrate/leapfrog.hpp"
 #include "rheodem/io/checkpoint.hpp"
 #include "rheodem/measure/sampler.hpp"
+#include "rheodem/parallel/grid_domain.hpp"
 #include "rheodem/parallel/slab_domain.hpp"
 #include "rheodem/scenes/couette_run.hpp"
 #include "rheodem/scenes/homogeneous_shear.hpp"
@@ -52,7 +55,19 @@ int world_size() {
 using law = contact::linear_spring_dashpot;
 using feats = features<scene_features{.track_age = true}>;
 using serial_sim = simulation<law, boundary::lees_edwards, integrate::velocity_verlet, feats>;
-using mpi_sim = simulation<law, boundary::lees_edwards, integrate::velocity_verlet, feats, parallel::slab_domain>;
+using mpi_sim = simulation<law, boundary::lees_edwards, integrate::velocity_verlet, feats, parallel::grid_domain>;
+
+/// The rank grids the cases run on: slabs along one axis, and the 3-d grid chosen for the box.
+std::array<int, 3> slabs_along(int axis) {
+  std::array<int, 3> d{1, 1, 1};
+  d[axis] = 0;
+  return d;
+}
+constexpr std::array<int, 3> automatic{0, 0, 0};
+std::string layout_name(const std::array<int, 3>& d) {
+  if (d == automatic) return "grid";
+  return std::string("slabs along ") + "xyz"[d[0] == 0 ? 0 : d[1] == 0 ? 1 : 2];
+}
 
 template <class Sim>
 void set_up(Sim& s, double box, double skin) {
@@ -175,9 +190,12 @@ vec3 image_difference(const boundary::lees_edwards& b, vec3 d) {
   d.z -= L.z * std::round(d.z / L.z);
   return d;
 }
-/// The Couette slice is periodic along x only.
-vec3 image_difference(const boundary::couette_box& b, vec3 d) {
-  d.x -= b.length().x * std::round(d.x / b.length().x);
+/// An orthogonal box (fully periodic, the Couette slice's, open along some axes): along its
+/// periodic axes.
+template <bool PX, bool PY, bool PZ>
+vec3 image_difference(const boundary::orthogonal_box<PX, PY, PZ>& b, vec3 d) {
+  for (int a = 0; a < 3; ++a)
+    if (b.periodic[a]) d[a] -= b.length()[a] * std::round(d[a] / b.length()[a]);
   return d;
 }
 
@@ -285,7 +303,7 @@ TEST_CASE("slab domain: owned particles partition the system, every id once") {
   set_up(one, 7, 0.3);
   CHECK(n == static_cast<double>(one.parts.size()));
   for (std::size_t i = 0; i < s.parts.n_owned(); ++i)
-    CHECK(s.domain.owner(s.box, s.parts.position[i].z) == s.domain.rank());
+    CHECK(s.domain.owner(s.box, s.parts.position[i]) == s.domain.rank());
   if (world_size() > 1) CHECK(s.domain.sum(static_cast<double>(s.parts.ghosts)) > 0);
 }
 
@@ -316,15 +334,17 @@ TEST_CASE_TEMPLATE("slab domain: one rank is the single process bit for bit", I,
 
 TEST_CASE("slab domain: sheared across the Lees-Edwards boundary, any rank count, to round-off") {
   // Strain offsets: none, a quarter of the box, and short of the fold at L_x/2, which the window
-  // crosses (the offset jumps to -L_x/2 at the next rebuild); slabs along z and along y (y: the
-  // ghosts that cross the sheared boundary carry the x-shift of the sliding image).
-  for (int axis : {2, 1})
+  // crosses (the offset jumps to -L_x/2 at the next rebuild); slabs along z, along y (the ghosts
+  // that cross the sheared boundary carry the x-shift of the sliding image) and along x (cut
+  // across the sliding images: a ghost is chosen through the shifted image, and the particles
+  // stream out of their slabs between rebuilds), and the 3-d grid (2 x 2 x 2 on 8 ranks).
+  for (const auto& layout : {slabs_along(2), slabs_along(1), slabs_along(0), automatic})
     for (double strain0 : {0.0, 0.25, 0.48}) {
-      CAPTURE(axis);
+      CAPTURE(layout_name(layout));
       CAPTURE(strain0);
       serial_sim one;
       mpi_sim many;
-      many.domain = parallel::slab_domain(MPI_COMM_WORLD, axis);
+      many.domain = parallel::grid_domain(MPI_COMM_WORLD, layout);
       set_up(one, 7, 0.3);
       start_from(one, many, strain0);
       for (int k = 0; k < 300; ++k) {
@@ -333,7 +353,9 @@ TEST_CASE("slab domain: sheared across the Lees-Edwards boundary, any rank count
       }
       const comparison c = compare(one, many);
       check_same_state(c);
-      if (world_rank() == 0) MESSAGE("ranks " << world_size() << " axis " << axis << ": max |dx| " << c.position);
+      if (world_rank() == 0)
+        MESSAGE("ranks " << world_size() << " " << layout_name(layout) << " "
+                << parallel::grid_domain::grid_text(many.domain.dims()) << ": max |dx| " << c.position);
     }
 }
 
@@ -344,6 +366,7 @@ TEST_CASE("slab domain: contact history travels with migrating particles") {
   // age, or its force differs at once.
   serial_sim one;
   mpi_sim many;
+  many.domain = parallel::grid_domain(MPI_COMM_WORLD, slabs_along(2));
   const vec3 drift{0, 0, 50};
   start_drifting(one, many, drift);
   const std::size_t builds0 = one.nlist.builds;
@@ -370,17 +393,153 @@ TEST_CASE("slab domain: contact history travels with migrating particles") {
   if (world_rank() == 0) MESSAGE("ranks " << world_size() << ": migrations " << migrated << " (drift alone: " << expected << "), records " << records << ", max |dx| " << c.position);
 }
 
+TEST_CASE("grid domain: the grid chosen for the box, and particles crossing its edges and corners") {
+  // MPI_Dims_create's factors, the largest on the longest axis, z before y before x on a tie.
+  {
+    mpi_sim s;
+    set_up(s, 7, 0.3);
+    s.initialize();
+    const std::array<int, 3> d = s.domain.dims();
+    CHECK(d[0] * d[1] * d[2] == world_size());
+    const std::map<int, std::array<int, 3>> expected{
+        {1, {1, 1, 1}}, {2, {1, 1, 2}}, {3, {1, 1, 3}}, {4, {1, 2, 2}}, {8, {2, 2, 2}}};
+    if (expected.count(world_size())) CHECK(d == expected.at(world_size()));
+  }
+  // The sheared box drifting along a diagonal at 30 γ̇ d per axis, on the 3-d grid, rebuilding
+  // (and migrating) every second step: particles cross the grid's faces, edges and corners, each
+  // with its contacts' records. Same state as one process, as in the drift along z.
+  serial_sim one;
+  mpi_sim many;
+  const vec3 drift{30, 30, 30};
+  start_drifting(one, many, drift);
+  const double t0 = one.time;
+  for (int k = 0; k < 300; ++k) {
+    one.advance();
+    many.advance();
+    REQUIRE(many.domain.sum(static_cast<double>(many.parts.n_owned())) == static_cast<double>(one.parts.size()));
+  }
+  const auto& st = many.domain.statistics();
+  const double migrated = many.domain.sum(static_cast<double>(st.migrations));
+  const double corners = many.domain.sum(static_cast<double>(st.corner_migrations));
+  // Crossings from the drift alone, N × Σ_a (drift_a t / L_a) d_a, each a migration; a particle
+  // crossing two faces between two rebuilds (an edge or a corner) migrates once.
+  const std::array<int, 3> d = many.domain.dims();
+  double expected = 0;
+  for (int a = 0; a < 3; ++a)
+    if (d[a] > 1) expected += static_cast<double>(one.parts.size()) * drift[a] * (one.time - t0) * d[a] / one.box.length()[a];
+  if (world_size() > 1) {
+    CHECK(migrated > 0.8 * expected);
+    CHECK(migrated < 1.2 * expected);
+  }
+  const comparison c = compare(one, many);
+  check_same_state(c);
+  if (world_rank() == 0)
+    MESSAGE("ranks " << world_size() << " grid " << parallel::grid_domain::grid_text(d) << ": migrations " << migrated
+            << " (drift alone: " << expected << "), across edges or corners " << corners << ", max |dx| " << c.position);
+}
+
+TEST_CASE("grid domain: a chain of touching particles through a corner of the grid") {
+  // Three adhesive (JKR) particles bonded in a chain on the diagonal of an 8 d periodic box,
+  // spinning (so their tangential springs load and slide) and moving along the diagonal at
+  // 5 (1, 1, 1) d/t through the point (4, 4, 4): on 8 ranks (2 x 2 x 2) that is the corner of all
+  // eight sub-domains, on 4 (1 x 2 x 2) an edge, on 2 a face. Each particle crosses it once,
+  // between two rebuilds, so it migrates once, to the rank diagonally opposite, with the records
+  // of its two bonds, which hold all along (a lost record would restart a bond at age 0 with no
+  // spring, a duplicated one be two entries for the pair).
+  using psim = simulation<contact::jkr, boundary::periodic_box, integrate::velocity_verlet, feats>;
+  using pmpi = simulation<contact::jkr, boundary::periodic_box, integrate::velocity_verlet, feats, parallel::grid_domain>;
+  auto build = [](auto& s) {
+    s.box = boundary::periodic_box({0, 0, 0}, {8, 8, 8});
+    contact::jkr_params p;
+    p.E_star = 1e5;
+    p.w = 0.5;
+    p.gamma_n = 20;
+    p.kt = 2e4;
+    p.gamma_t = 20;
+    p.mu = 0.3;
+    s.contact = p;
+    s.nlist.skin = 0.3;
+    const double step = 0.999 / std::sqrt(3.0);  // per axis: centre distance 0.999 d
+    for (int k = 0; k < 3; ++k) {
+      const double c = 3.9 - step * k;  // the leader just short of the corner
+      s.parts.add({c, c, c}, 0.5, 1.0, {5, 5, 5});
+      s.parts.omega.back() = {0, 4.0 * (k - 1), 2.0 * k};
+    }
+    s.dt = s.collision_time() / 50;
+  };
+  psim one;
+  pmpi many;
+  build(one);
+  build(many);
+  one.initialize();
+  many.initialize();
+  auto trailing = [&] {
+    double x = 8;
+    for (const vec3& r : one.parts.position) x = std::min(x, r.x);
+    return x;
+  };
+  while (trailing() < 4.3) {  // until the last one is past the corner
+    one.advance();
+    many.advance();
+  }
+  const auto& st = many.domain.statistics();
+  const double migrated = many.domain.sum(static_cast<double>(st.migrations));
+  const double corners = many.domain.sum(static_cast<double>(st.corner_migrations));
+  const std::array<int, 3> d = many.domain.dims();
+  const int cut = (d[0] == 2) + (d[1] == 2) + (d[2] == 2);  // axes cut at 4 d (and 0): the chain's crossings
+  if (cut == (d[0] > 1) + (d[1] > 1) + (d[2] > 1) && cut > 0) {
+    CHECK(migrated == 3);
+    CHECK(corners == (cut >= 2 ? 3 : 0));
+  }
+  const comparison c = compare(one, many);
+  check_same_state(c);
+  CHECK(contacts_of(one).size() == 2);  // the chain's two contacts were compared, still touching
+  if (world_rank() == 0)
+    MESSAGE("ranks " << world_size() << " grid " << parallel::grid_domain::grid_text(d) << ": migrations " << migrated
+            << ", across edges or corners " << corners << ", max |dx| " << c.position);
+}
+
+TEST_CASE("grid domain: sub-domains reach beyond the open ends of a non-periodic axis") {
+  // Two particles colliding 2 d above the top of a box open along z (nothing holds them in), across
+  // the y = 4 face of the grid (on 4 and 8 ranks): the outer sub-domains along z extend past the
+  // box, so each is the other's ghost (measured from the box's top, the gap would exceed a cutoff).
+  using obox = boundary::orthogonal_box<true, true, false>;
+  using osim = simulation<law, obox, integrate::velocity_verlet, feats>;
+  using ompi = simulation<law, obox, integrate::velocity_verlet, feats, parallel::grid_domain>;
+  auto build = [](auto& s) {
+    s.box = obox({0, 0, 0}, {8, 8, 8});
+    s.contact = scenes::homogeneous_shear_contact<law>(scenes::homogeneous_shear_params{});
+    s.nlist.skin = 0.3;
+    s.parts.add({4.5, 3.3, 10}, 0.5, 1.0, {0, 1, 0});
+    s.parts.add({4.5, 4.7, 10}, 0.5, 1.0, {0, -1, 0});
+    s.dt = s.collision_time() / 50;
+  };
+  osim one;
+  ompi many;
+  build(one);
+  build(many);
+  one.initialize();
+  many.initialize();
+  while (one.time < 0.5) {  // contact at t = 0.2, over within a collision time
+    one.advance();
+    many.advance();
+  }
+  REQUIRE(one.parts.velocity[0].y < 0);  // they bounced
+  const comparison c = compare(one, many);
+  check_same_state(c);
+}
+
 TEST_CASE("slab domain: the sampler's measurements reduce over ranks") {
   // Stress (kinetic and contact, solidlike and fluidlike), temperatures, coordination, order
   // parameter and solid fraction of the box and of slabs along y (with the slab mean velocity
   // removed), against the single process at the same step. The states differ by round-off
   // (~1e-14, above), so do the sums; 1e-9 relative is far above that and far below the 1/N
   // change of one particle counted twice or lost (N = 393).
-  for (int axis : {2, 1}) {
-    CAPTURE(axis);
+  for (const auto& layout : {slabs_along(2), slabs_along(1), automatic}) {
+    CAPTURE(layout_name(layout));
     serial_sim one;
     mpi_sim many;
-    many.domain = parallel::slab_domain(MPI_COMM_WORLD, axis);
+    many.domain = parallel::grid_domain(MPI_COMM_WORLD, layout);
     set_up(one, 7, 0.3);
     start_from(one, many, 0.2);
     for (int k = 0; k < 99; ++k) {
@@ -630,7 +789,7 @@ TEST_CASE_TEMPLATE("slab domain: integrators with their own state (leapfrog, Gea
 namespace {
 using couette_feats = features<scene_features{.walls = 3, .gravity = true, .track_age = true}>;
 using couette_serial = simulation<law, boundary::couette_box, integrate::velocity_verlet, couette_feats>;
-using couette_mpi = simulation<law, boundary::couette_box, integrate::velocity_verlet, couette_feats, parallel::slab_domain>;
+using couette_mpi = simulation<law, boundary::couette_box, integrate::velocity_verlet, couette_feats, parallel::grid_domain>;
 
 /// A small open-top Couette slice (5 × 5 d, N = 153, k_n = 2e4 m g/d) poured and settled for
 /// 1.5 t0 on one process with the walls at rest, then the moving wall starts at 5 sqrt(g d) and
@@ -680,21 +839,24 @@ std::array<double, 4> compare_walls(const couette_serial& one, const couette_mpi
 }
 }  // namespace
 
-TEST_CASE("slab domain: the walled Couette slice with gravity, slabs along x, y and z, to round-off") {
+TEST_CASE("slab domain: the walled Couette slice with gravity, slabs along x, y, z and a grid, to round-off") {
   // The settled bed sheared by the sliding wall: particle-wall contacts on the floor and both side
   // walls form, slide (mu_w = 1, wall gamma_t = 20) and break on every rank. Along x the scene drifts at 20
   // sqrt(g d) with a skin of 0.05 d, so particles touching the walls and the floor migrate
   // (with their wall records) every few steps; along y the walls belong to the end ranks; along z
-  // the upper ranks own nothing once the bed has fallen. Tolerances as in the Lees-Edwards case
+  // the upper ranks own nothing once the bed has fallen (the top sub-domains reach past the box's
+  // open top, the bottom ones below the floor); the 3-d grid does all of it at once (drifting
+  // along x where x is cut). Tolerances as in the Lees-Edwards case
   // (the header comment); the wall force is a sum over ~40 contacts of ~10 m g each, summed in
   // another order over ranks: 1e-8 relative to its size.
-  for (int axis : {0, 1, 2}) {
-    CAPTURE(axis);
-    const double boost = axis == 0 ? 20.0 : 0.0;
-    const double skin = axis == 0 ? 0.05 : 0.3;
+  for (const auto& layout : {slabs_along(0), slabs_along(1), slabs_along(2), automatic}) {
+    CAPTURE(layout_name(layout));
     couette_serial one;
     couette_mpi many;
-    many.domain = parallel::slab_domain(MPI_COMM_WORLD, axis);
+    many.domain = parallel::grid_domain(MPI_COMM_WORLD, layout);
+    const bool cut_x = layout == slabs_along(0) || layout == automatic;  // (the grid may cut x)
+    const double boost = cut_x ? 20.0 : 0.0;
+    const double skin = cut_x ? 0.05 : 0.3;
     start_couette(one, many, boost, skin);
     double wall_force = 0, wall_force_scale = 0;
     for (int k = 0; k < 600; ++k) {
@@ -716,9 +878,10 @@ TEST_CASE("slab domain: the walled Couette slice with gravity, slabs along x, y 
     CHECK(w[0] < 1e-8);
     CHECK(w[1] < 1e-12);
     const double migrated = many.domain.sum(static_cast<double>(many.domain.statistics().migrations));
-    if (axis == 0 && world_size() > 1) CHECK(migrated > static_cast<double>(one.parts.size()));
+    if (many.domain.dims()[0] > 1) CHECK(migrated > static_cast<double>(one.parts.size()));
     if (world_rank() == 0)
-      MESSAGE("couette, ranks " << world_size() << " axis " << axis << ": max |dx| " << c.position << ", wall force "
+      MESSAGE("couette, ranks " << world_size() << " " << layout_name(layout) << " "
+              << parallel::grid_domain::grid_text(many.domain.dims()) << ": max |dx| " << c.position << ", wall force "
               << wall_force << " of " << wall_force_scale << ", wall contacts " << w[3] << ", migrations " << migrated);
   }
 }
@@ -801,9 +964,13 @@ TEST_CASE("slab domain: the Couette run's measurements and checkpoints over rank
 
 TEST_CASE("slab domain: refuses what it does not support, with the reason") {
   mpi_sim s;
-  s.domain = parallel::slab_domain(MPI_COMM_WORLD, 0);
+  s.domain = parallel::grid_domain(MPI_COMM_WORLD, {world_size() + 1, 1, 0});  // never divides the ranks
   set_up(s, 7, 0.3);
-  CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("slabs along x"), configuration_error);
+  CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("does not fit the"), configuration_error);
+  s.domain = parallel::grid_domain(MPI_COMM_WORLD, {world_size(), 1, 1});  // every rank in x: fits
+  CHECK_NOTHROW(s.initialize());
+  CHECK(s.domain.dims() == std::array<int, 3>{world_size(), 1, 1});
+  CHECK_THROWS_AS(parallel::grid_domain(MPI_COMM_WORLD, {-1, 0, 0}), domain_error);
   CHECK_THROWS_AS(parallel::slab_domain(MPI_COMM_WORLD, 3), domain_error);
 }
 

@@ -2,7 +2,7 @@
 //
 // A simulation's fifth policy says which particles this process owns and how it learns about the
 // others. single_domain (the default) is one process that owns everything: its reductions are the
-// identity and its hooks compile away. parallel/slab_domain.hpp is the MPI decomposition; it
+// identity and its hooks compile away. parallel/grid_domain.hpp is the MPI decomposition; it
 // provides the same reductions over ranks plus the hooks the simulation calls at a rebuild
 // (drop ghosts, migrate, make ghosts) and every other step (refresh ghosts).
 #pragma once
@@ -22,7 +22,7 @@ struct single_domain {
 };
 
 /// What every domain provides (a distributed one also provides the hooks named in
-/// parallel/slab_domain.hpp, checked where the simulation calls them).
+/// parallel/grid_domain.hpp, checked where the simulation calls them).
 template <class D>
 concept domain = requires(const D& d, bool b, double x) {
   { D::distributed } -> std::convertible_to<bool>;

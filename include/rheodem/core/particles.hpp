@@ -3,7 +3,7 @@
 // Each field is one contiguous array (Cabana-style named fields); a vec3 field stores its three
 // components together, as LAMMPS' x[i][3] does, because every kernel reads all three at once.
 // Indices [0, n_owned) are the particles this process integrates; [n_owned, size()) are ghost
-// copies of other processes' particles under MPI domain decomposition (parallel/slab_domain.hpp):
+// copies of other processes' particles under MPI domain decomposition (parallel/grid_domain.hpp):
 // the neighbour list pairs them with owned particles only, the integrators never move them, and
 // the domain refreshes them every step. With a single domain there are none (periodic images are
 // the neighbour list's image shifts). Every particle carries a global `id` that never changes, so

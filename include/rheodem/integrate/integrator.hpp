@@ -22,7 +22,7 @@
 //   for_each_step_array(f)          (optional) per-particle arrays that one step's predictor
 //                                   fills and its force evaluation reads, not checkpointed
 //                                   (Gear's chord velocities): they migrate with their particles
-//                                   when a rebuild falls inside the step (parallel/slab_domain.hpp).
+//                                   when a rebuild falls inside the step (parallel/grid_domain.hpp).
 // Every per-particle array holds one row per owned particle (particles::n_owned()), or none before
 // the first step: the ghosts of a domain decomposition have no integrator state.
 #pragma once

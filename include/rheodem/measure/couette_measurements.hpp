@@ -22,7 +22,7 @@
 // warm-up included (Fig. 3.3: the start-up transient and the plateau).
 // Slab volumes come from measure/slabs.hpp, the enduring test from measure/order_parameter.hpp.
 //
-// Over MPI ranks (parallel/slab_domain.hpp) each rank counts its owned particles and, for a
+// Over MPI ranks (parallel/grid_domain.hpp) each rank counts its owned particles and, for a
 // contact with a ghost, half of it (its owner across counts the other half), and every sample's
 // sums are reduced over the ranks before they are accumulated: every rank holds the whole
 // system's measurements, the same ones a single process has, to round-off.

@@ -2,7 +2,7 @@
 // reductions, an all-to-all exchange of byte buffers (one per destination rank) and the
 // neighbour-only exchange of the per-step ghost refresh.
 //
-// Only this header and parallel/slab_domain.hpp include <mpi.h>; a build without
+// Only this header and parallel/grid_domain.hpp (with slab_domain.hpp) include <mpi.h>; a build without
 // RHEODEM_MPI never sees them.
 #pragma once
 

@@ -10,8 +10,8 @@
 //   r.advance();                                      // or r.advance(hook): hook(r) after each step
 //   io::json_writer j(std::cout);  r.write_json(j);
 //
-// Over MPI ranks (couette_system_on<parallel::slab_domain>): every rank builds and settles the same
-// bed (the set-up is seeded) and keeps its slab; the measurements are reduced over the ranks, so
+// Over MPI ranks (couette_system_on<parallel::grid_domain>, or slab_domain): every rank builds and
+// settles the same bed (the set-up is seeded) and keeps its sub-domain's particles; the measurements are reduced over the ranks, so
 // each rank holds the whole report (write it from one); a checkpoint is one single-process file,
 // written by rank 0, that resumes on any number of ranks (as scenes/shear_run.hpp's).
 #pragma once
@@ -259,10 +259,16 @@ private:
   couette_slice_params params_;
   couette_run_plan plan_;
 
-  /// Over MPI ranks: slabs along x, the periodic direction. They hold equal shares of the bed
-  /// (slabs along z would leave the ranks above the bed empty) and every rank meets both side walls.
+  /// Over MPI ranks the bed is cut across x and y, never along z: the ranks above the bed would
+  /// own nothing. Slabs (slab_domain) go along x, the periodic direction: every rank then holds an
+  /// equal share of the bed and meets both side walls.
   void lay_out() {
-    if constexpr (distributed) sim.domain = typename System::domain_type(sim.domain.communicator(), 0);
+    if constexpr (distributed) {
+      if constexpr (requires { sim.domain.axis(); })
+        sim.domain = typename System::domain_type(sim.domain.communicator(), 0);
+      else
+        sim.domain.keep_whole(2);
+    }
   }
 
   void count_steps() {

@@ -13,8 +13,8 @@
 //   r.advance();                        // or r.advance(progress, snapshots, ...): extra observers
 //   io::json_writer j(std::cout);  r.write_json(j, {"linear", "velocity_verlet"});
 //
-// Domain: the process layout (core/domain.hpp). With parallel::slab_domain the same run goes over
-// MPI ranks: every rank sets up the same scene and keeps its slab; the measurements are reduced
+// Domain: the process layout (core/domain.hpp). With parallel::grid_domain the same run goes over
+// MPI ranks: every rank sets up the same scene and keeps its sub-domain's particles; the measurements are reduced
 // over ranks, so every rank holds the same averages (write the JSON from one). A checkpoint is
 // one single-process file whatever the rank count (rank 0 writes it); a run resumes from it on any
 // number of ranks — bit for bit on one, to round-off on several (the state is redistributed).
@@ -101,8 +101,9 @@ void write_mpi_statistics(io::json_writer& j, const Sim& sim, std::size_t n_part
   const auto& st = sim.domain.statistics();
   const double ghosts = sim.domain.sum(static_cast<double>(sim.parts.ghosts));
   const double bytes = sim.domain.sum(static_cast<double>(st.refresh_bytes + st.rebuild_bytes));
+  const auto grid = sim.domain.dims();
   j.begin_object("mpi")
-      .value("slab_axis", sim.domain.axis())
+      .array("rank_grid", {static_cast<double>(grid[0]), static_cast<double>(grid[1]), static_cast<double>(grid[2])})
       .value("ghost_fraction", ghosts / static_cast<double>(n_particles))
       .value("comm_seconds", sim.domain.max(st.comm_seconds))
       .value("bytes_per_step", bytes / static_cast<double>(std::max<std::uint64_t>(steps, 1)))
