@@ -252,15 +252,19 @@ public:
     }
     for (std::size_t i = 0; i < parts.size(); ++i) box.wrap(parts.position[i], parts.velocity[i]);
     box.on_rebuild();
-    // Distributed: particles that left this rank's slab go to their new owners, each with the
-    // records of its contacts (the table), then every rank appends the ghosts its pairs need.
-    // The wall records travel as rows of their particles.
+    // Distributed: particles that left this rank's sub-domain go to their new owners, each with
+    // the records of its contacts (the table), then every rank appends the ghosts its pairs need.
+    // The wall records travel as rows of their particles. (The first rebuild lays out the rank
+    // grid, for the list cutoff: the same on every rank, whoever holds which particle.)
+    [[maybe_unused]] double ghost_cutoff = 0;
     if constexpr (Domain::distributed) {
+      ghost_cutoff = domain.max(nlist.cutoff_max(parts));
+      domain.lay_out(box, ghost_cutoff);
       if constexpr (n_walls > 0) domain.migrate(parts, box, table, integrator, wall_records);
       else domain.migrate(parts, box, table, integrator);
     }
     sort_spatially();
-    if constexpr (Domain::distributed) domain.make_ghosts(parts, box, domain.max(nlist.cutoff_max(parts)));
+    if constexpr (Domain::distributed) domain.make_ghosts(parts, box, ghost_cutoff);
     nlist.build(parts, box, time);
     if constexpr (record::stores) table.scatter(parts, box, nlist, records);
     samples.assign(nlist.size(), {});

@@ -57,16 +57,23 @@ using feats = features<scene_features{.track_age = true}>;
 using serial_sim = simulation<law, boundary::lees_edwards, integrate::velocity_verlet, feats>;
 using mpi_sim = simulation<law, boundary::lees_edwards, integrate::velocity_verlet, feats, parallel::grid_domain>;
 
-/// The rank grids the cases run on: slabs along one axis, and the 3-d grid chosen for the box.
+/// The rank grids the cases run on: slabs along one axis, and the most balanced 3-d grid
+/// (MPI_Dims_create's, largest factor on z: 2 x 2 x 2 on 8 ranks, 1 x 2 x 2 on 4). The grid a
+/// domain chooses itself for these small boxes is slabs (the fewest ghosts; tested separately).
 std::array<int, 3> slabs_along(int axis) {
   std::array<int, 3> d{1, 1, 1};
   d[axis] = 0;
   return d;
 }
-constexpr std::array<int, 3> automatic{0, 0, 0};
+std::array<int, 3> balanced() {
+  std::array<int, 3> d{0, 0, 0};
+  MPI_Dims_create(world_size(), 3, d.data());  // non-increasing
+  return {d[2], d[1], d[0]};
+}
 std::string layout_name(const std::array<int, 3>& d) {
-  if (d == automatic) return "grid";
-  return std::string("slabs along ") + "xyz"[d[0] == 0 ? 0 : d[1] == 0 ? 1 : 2];
+  if (d == slabs_along(0) || d == slabs_along(1) || d == slabs_along(2))
+    return std::string("slabs along ") + "xyz"[d[0] == 0 ? 0 : d[1] == 0 ? 1 : 2];
+  return "balanced grid";
 }
 
 template <class Sim>
@@ -338,7 +345,7 @@ TEST_CASE("slab domain: sheared across the Lees-Edwards boundary, any rank count
   // that cross the sheared boundary carry the x-shift of the sliding image) and along x (cut
   // across the sliding images: a ghost is chosen through the shifted image, and the particles
   // stream out of their slabs between rebuilds), and the 3-d grid (2 x 2 x 2 on 8 ranks).
-  for (const auto& layout : {slabs_along(2), slabs_along(1), slabs_along(0), automatic})
+  for (const auto& layout : {slabs_along(2), slabs_along(1), slabs_along(0), balanced()})
     for (double strain0 : {0.0, 0.25, 0.48}) {
       CAPTURE(layout_name(layout));
       CAPTURE(strain0);
@@ -394,22 +401,34 @@ TEST_CASE("slab domain: contact history travels with migrating particles") {
 }
 
 TEST_CASE("grid domain: the grid chosen for the box, and particles crossing its edges and corners") {
-  // MPI_Dims_create's factors, the largest on the longest axis, z before y before x on a tie.
+  // The grid with the fewest ghosts (the least shell volume of a list cutoff, 1.3 d, around
+  // each sub-domain; ties cut z, then y, before x). The 7 d test box: slabs along z on every rank
+  // count up to 8 (2 x 2 x 2 sub-domains of 3.5 d would hold more ghosts than slabs of 0.9 d). A
+  // 28 d cube: slabs up to 4 ranks, 1 x 2 x 4 on 8 (shell volumes 1718 d³ per rank, against 1830
+  // for 2 x 2 x 2 and 2038 for slabs); a 56 x 14 x 14 d box: slabs along x.
   {
     mpi_sim s;
     set_up(s, 7, 0.3);
     s.initialize();
     const std::array<int, 3> d = s.domain.dims();
-    CHECK(d[0] * d[1] * d[2] == world_size());
-    const std::map<int, std::array<int, 3>> expected{
-        {1, {1, 1, 1}}, {2, {1, 1, 2}}, {3, {1, 1, 3}}, {4, {1, 2, 2}}, {8, {2, 2, 2}}};
-    if (expected.count(world_size())) CHECK(d == expected.at(world_size()));
+    CHECK(d == std::array<int, 3>{1, 1, world_size()});
+    CHECK(s.domain.coordinates()[2] == world_rank());
+    auto chosen = [](vec3 hi, std::array<int, 3> given = {0, 0, 0}) {
+      parallel::grid_domain g(MPI_COMM_WORLD, given);
+      g.lay_out(boundary::periodic_box({0, 0, 0}, hi), 1.3);
+      return g.dims();
+    };
+    const int P = world_size();
+    CHECK(chosen({28, 28, 28}) == (P == 8 ? std::array<int, 3>{1, 2, 4} : std::array<int, 3>{1, 1, P}));
+    CHECK(chosen({56, 14, 14}) == std::array<int, 3>{P, 1, 1});
+    if (P % 2 == 0) CHECK(chosen({28, 28, 28}, {0, 2, 0}) == std::array<int, 3>{1, 2, P / 2});  // given y
   }
-  // The sheared box drifting along a diagonal at 30 γ̇ d per axis, on the 3-d grid, rebuilding
+  // The sheared box drifting along a diagonal at 30 γ̇ d per axis, on the balanced grid, rebuilding
   // (and migrating) every second step: particles cross the grid's faces, edges and corners, each
   // with its contacts' records. Same state as one process, as in the drift along z.
   serial_sim one;
   mpi_sim many;
+  many.domain = parallel::grid_domain(MPI_COMM_WORLD, balanced());
   const vec3 drift{30, 30, 30};
   start_drifting(one, many, drift);
   const double t0 = one.time;
@@ -469,6 +488,7 @@ TEST_CASE("grid domain: a chain of touching particles through a corner of the gr
   };
   psim one;
   pmpi many;
+  many.domain = parallel::grid_domain(MPI_COMM_WORLD, balanced());
   build(one);
   build(many);
   one.initialize();
@@ -516,6 +536,7 @@ TEST_CASE("grid domain: sub-domains reach beyond the open ends of a non-periodic
   };
   osim one;
   ompi many;
+  many.domain = parallel::grid_domain(MPI_COMM_WORLD, balanced());
   build(one);
   build(many);
   one.initialize();
@@ -535,7 +556,7 @@ TEST_CASE("slab domain: the sampler's measurements reduce over ranks") {
   // removed), against the single process at the same step. The states differ by round-off
   // (~1e-14, above), so do the sums; 1e-9 relative is far above that and far below the 1/N
   // change of one particle counted twice or lost (N = 393).
-  for (const auto& layout : {slabs_along(2), slabs_along(1), automatic}) {
+  for (const auto& layout : {slabs_along(2), slabs_along(1), balanced()}) {
     CAPTURE(layout_name(layout));
     serial_sim one;
     mpi_sim many;
@@ -849,12 +870,12 @@ TEST_CASE("slab domain: the walled Couette slice with gravity, slabs along x, y,
   // along x where x is cut). Tolerances as in the Lees-Edwards case
   // (the header comment); the wall force is a sum over ~40 contacts of ~10 m g each, summed in
   // another order over ranks: 1e-8 relative to its size.
-  for (const auto& layout : {slabs_along(0), slabs_along(1), slabs_along(2), automatic}) {
+  for (const auto& layout : {slabs_along(0), slabs_along(1), slabs_along(2), balanced()}) {
     CAPTURE(layout_name(layout));
     couette_serial one;
     couette_mpi many;
     many.domain = parallel::grid_domain(MPI_COMM_WORLD, layout);
-    const bool cut_x = layout == slabs_along(0) || layout == automatic;  // (the grid may cut x)
+    const bool cut_x = layout == slabs_along(0) || layout[0] > 1;
     const double boost = cut_x ? 20.0 : 0.0;
     const double skin = cut_x ? 0.05 : 0.3;
     start_couette(one, many, boost, skin);

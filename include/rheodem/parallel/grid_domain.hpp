@@ -3,12 +3,12 @@
 //   using sim_t = simulation<Law, boundary::lees_edwards, integrate::velocity_verlet, features<>,
 //                            parallel::grid_domain>;
 //   sim_t s;  s.domain = parallel::grid_domain(MPI_COMM_WORLD);         // the grid chosen for the box
-//   (or parallel::grid_domain(MPI_COMM_WORLD, {1, 2, 2}): given; a 0 entry is left to MPI_Dims_create)
+//   (or parallel::grid_domain(MPI_COMM_WORLD, {1, 2, 2}): given; a 0 entry is chosen)
 //   setup as on one process (every rank identically: scenes are seeded);  s.initialize();
 //
 // Scheme (docs/scaling.md):
 //  * The ranks form a d_x × d_y × d_z grid (fixed at the first rebuild: the entries given, the
-//    free ones from MPI_Dims_create, their largest factors on the longest axes of the box); rank r
+//    free ones for the fewest ghosts, see lay_out); rank r
 //    owns the particles whose wrapped position lies in the r-th of the equal sub-boxes. At the
 //    first rebuild every rank holds the same full set (a replicated set-up) and keeps its own;
 //    from then on, at each neighbour rebuild, a particle that has left its sub-box migrates to
@@ -53,6 +53,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -88,13 +89,10 @@ public:
 
   grid_domain() = default;
   /// The ranks of `comm` in a dims[0] × dims[1] × dims[2] grid. An entry 0 is free: the free
-  /// entries are filled at the first rebuild by MPI_Dims_create (the ranks left over by the given
-  /// entries, as balanced as it can), the largest factor on the longest free axis of the box (ties:
-  /// z before y before x, since a cut across the flow direction x of a sheared box migrates the
-  /// streaming particles at every rebuild). Default: all free.
+  /// entries are chosen at the first rebuild, for the fewest ghosts (lay_out). Default: all free.
   explicit grid_domain(MPI_Comm comm, std::array<int, 3> dims = {0, 0, 0}) : comm_(comm), requested_(dims) {
     for (int a = 0; a < 3; ++a)
-      if (dims[a] < 0) throw domain_error("grid_domain dims", dims[a], ">= 0 (0: chosen by MPI_Dims_create)");
+      if (dims[a] < 0) throw domain_error("grid_domain dims", dims[a], ">= 0 (0: chosen for the fewest ghosts)");
   }
 
   /// The rank grid: after the first rebuild the one in use, before it the one asked for (0: free).
@@ -170,29 +168,49 @@ public:
     return rank_of(k[0], k[1], k[2]);
   }
 
-  /// Fix the grid for `box` (the free entries of dims), once: the first rebuild calls it.
+  /// Fix the grid for `box` and the neighbour list's `cutoff` (the free entries of dims), once:
+  /// the first rebuild calls it. Of all the grids with the given entries whose product is the
+  /// rank count, the one whose sub-domains hold the fewest ghosts: the smallest shell volume
+  /// Π (s_a + 2 w [d_a > 1]) − Π s_a, s_a = L_a / d_a the sub-domain's sides and w the cutoff (an
+  /// uncut axis needs no ghosts: the list's periodic images serve). This is LAMMPS' choice (the
+  /// least sub-domain surface) with the edges and corners counted too: MPI_Dims_create knows
+  /// neither the box nor the cutoff, and on 4 ranks of a cube its 2 x 2 x 1 has the face area of
+  /// four slabs plus its edges. Ties go to the grid cutting z, then y, before x (a cut across the
+  /// flow direction x of a sheared box migrates the streaming particles at every rebuild).
   template <class Box>
-  void lay_out(const Box& box) {
+  void lay_out(const Box& box, double cutoff = 0) {
     if (laid_out_) return;
     const int P = ranks();
-    std::array<int, 3> d = requested_;
-    int given = 1;
-    for (int a = 0; a < 3; ++a) given *= d[a] > 0 ? d[a] : 1;
-    std::vector<int> free_axes;
-    for (int a : {2, 1, 0})  // the order of preference among equal lengths
-      if (d[a] == 0) free_axes.push_back(a);
     const vec3 L = box.length();
-    std::stable_sort(free_axes.begin(), free_axes.end(), [&](int a, int b) { return L[a] > L[b]; });
-    if (P % given != 0 || (free_axes.empty() && given != P))
-      throw configuration_error("grid_domain: the grid " + grid_text(d) + " does not fit the " + std::to_string(P) +
-                                " ranks (the given entries must multiply to a divisor of the rank count, to the "
-                                "rank count itself if none is free)");
-    if (!free_axes.empty()) {
-      std::vector<int> f(free_axes.size(), 0);  // non-increasing
-      detail::mpi_check(MPI_Dims_create(P / given, static_cast<int>(f.size()), f.data()), "MPI_Dims_create");
-      for (std::size_t k = 0; k < f.size(); ++k) d[free_axes[k]] = f[k];
-    }
-    dims_ = d;
+    double best = std::numeric_limits<double>::infinity();
+    std::array<int, 3> chosen{0, 0, 0};
+    for (int dx = 1; dx <= P; ++dx)  // (in this order, the first of equal cost cuts x least)
+      for (int dy = 1; dx * dy <= P; ++dy) {
+        if (P % (dx * dy) != 0) continue;
+        const std::array<int, 3> d{dx, dy, P / (dx * dy)};
+        bool fits = true;
+        for (int a = 0; a < 3; ++a) fits = fits && (requested_[a] == 0 || requested_[a] == d[a]);
+        if (!fits) continue;
+        double inner = 1, outer = 1;
+        for (int a = 0; a < 3; ++a) {
+          const double side = L[a] / d[a];
+          inner *= side;
+          outer *= side + (d[a] > 1 ? 2 * cutoff : 0.0);
+        }
+        // shell volume, then the face area (the tie-break when the cutoff is not known)
+        const double face = (d[0] > 1) * inner / (L[0] / d[0]) + (d[1] > 1) * inner / (L[1] / d[1]) +
+                            (d[2] > 1) * inner / (L[2] / d[2]);
+        const double cost = cutoff > 0 ? outer - inner : face;
+        if (cost < best * (1 - 1e-12)) {
+          best = cost;
+          chosen = d;
+        }
+      }
+    if (chosen[0] == 0)
+      throw configuration_error("grid_domain: the grid " + grid_text(requested_) + " does not fit the " +
+                                std::to_string(P) + " ranks (the given entries must multiply to a divisor of the "
+                                "rank count, to the rank count itself if none is free)");
+    dims_ = chosen;
     laid_out_ = true;
   }
 
@@ -433,7 +451,7 @@ public:
   /// refreshes.
   template <class Box>
   void make_ghosts(particles& p, const Box& box, double cutoff) {
-    lay_out(box);
+    lay_out(box, cutoff);
     const int P = ranks(), me = rank();
     const vec3 L = box.length();
     for (int a = 0; a < 3; ++a)
