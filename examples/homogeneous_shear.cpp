@@ -6,7 +6,7 @@
 //       [--sample-every N] [--slabs N] [--profile FILE] [--series FILE] [--vtk FILE] [--dump FILE] [--json]
 //       [--vtk-every STEPS] [--contacts FILE.vtp]
 //       [--checkpoint FILE --checkpoint-every STEPS] [--resume FILE]
-//       [--pressure P [--pressure-relaxation T]] [--oscillate AMPLITUDE:FREQUENCY]
+//       [--pressure P [--pressure-relaxation T]] [--oscillate AMPLITUDE:FREQUENCY] [--rank-grid DXxDYxDZ]
 //
 // --pressure P: the box height follows the target σ_yy = P (scenes/pressure_control.hpp; --nu is
 // then only the initial packing); reports solid_fraction(_err) and inertial_number(_err), which
@@ -31,7 +31,8 @@
 // Progress (strain, ETA) goes to stderr at most every 2 s; results to stdout.
 //
 // MPI (built with -DRHEODEM_MPI=ON): `mpirun -np N homogeneous_shear ...` runs the same scene over
-// N ranks in a grid of sub-domains chosen for the box (parallel/grid_domain.hpp) and prints the same report, with
+// N ranks in a grid of sub-domains chosen for the box (parallel/grid_domain.hpp; --rank-grid 1x2x0
+// gives it, 0 entries still chosen) and prints the same report, with
 // "ranks": N, from rank 0; one rank, with or without mpirun, gives the digits of the build without
 // MPI. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. Rank 0
 // writes every file: the per-particle ones (--vtk, --dump, --contacts) from a copy of the whole
@@ -40,6 +41,7 @@
 // Structure: all the run's state lives in shear_run<Law, Integrator> (simulation + sampler +
 // averages + the step counters of both phases), and main() is parse → set up → advance the
 // phases → report. A checkpoint then only has to save and restore that object.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -78,6 +80,7 @@ struct options {
   std::uint64_t vtk_every = 0;  // > 0: a .vtp series every that many steps (with --vtk FILE.vtp)
   std::string checkpoint_file, resume_file;
   std::uint64_t checkpoint_every = 0;
+  std::array<int, 3> rank_grid{0, 0, 0};  // over MPI ranks; 0: chosen
   bool json = false;
 };
 
@@ -188,7 +191,8 @@ int main(int argc, char** argv) {
                    "[--profile FILE.csv] [--series FILE.csv] [--vtk FILE.vtk|FILE.vtp [--vtk-every STEPS >= 1]] "
                    "[--contacts FILE.vtp] [--dump FILE.dump] [--json] "
                    "[--checkpoint FILE --checkpoint-every STEPS] [--resume FILE] "
-                   "[--pressure P > 0 [--pressure-relaxation T > 0, 1]] [--oscillate AMPLITUDE:FREQUENCY]\n"
+                   "[--pressure P > 0 [--pressure-relaxation T > 0, 1]] [--oscillate AMPLITUDE:FREQUENCY] "
+                   "[--rank-grid DXxDYxDZ, MPI builds]\n"
                    "Lees-Edwards homogeneous shear at shear rate 1 (stresses in m gdot^2/d). Runs W strain units\n"
                    "of warm-up, then averages over S strain units, sampling every N steps. The defaults (the\n"
                    "thesis scene: 3100 particles, k* = 1e5, dt = t_c/50, at nu = 0.6, 7 strain units) take\n"
@@ -201,13 +205,15 @@ int main(int argc, char** argv) {
                    "JSON of an uninterrupted run to S). --pressure P: the box height follows the target normal\n"
                    "stress sigma_yy = P over the relaxation time T (in 1/gdot); --nu is then the initial packing.\n"
                    "--oscillate G0:W: oscillatory shear strain G0 sin(W t), W the angular frequency; --warmup and\n"
-                   "--strain are then times. Every run reports solid_fraction and inertial_number.");
+                   "--strain are then times. Every run reports solid_fraction and inertial_number.\n"
+                   "Under mpirun the ranks form a grid of sub-domains chosen for the fewest ghosts; --rank-grid\n"
+                   "DXxDYxDZ gives it (a 0 entry is still chosen), e.g. 1x2x0.");
   args.flag("--nu").flag("--mu").flag("--e").flag("--kstar").flag("--box").flag("--strain").flag("--warmup")
       .flag("--seed").flag("--contact").flag("--integrator").flag("--threads").flag("--dt-fraction")
       .flag("--sample-every").flag("--slabs").flag("--profile").flag("--series").flag("--vtk").flag("--dump")
       .flag("--vtk-every").flag("--contacts")
       .flag("--checkpoint").flag("--checkpoint-every").flag("--resume").flag("--pressure").flag("--pressure-relaxation")
-      .flag("--oscillate").option("--json");
+      .flag("--oscillate").flag("--rank-grid").option("--json");
   args.parse();
   options o;
   o.run.scene.nu = args.get_double("--nu", 0.6, 0.0, 0.66, true, true);
@@ -257,6 +263,14 @@ int main(int argc, char** argv) {
   // Default one thread: the force loop scales, but on a shared or small machine OpenMP barriers in
   // the per-step particle loops can cost far more than they save (measured: 80x slower with 2
   // threads on a loaded 2-core machine at N = 393). Ask for threads explicitly.
+  if (args.has("--rank-grid")) {
+    if (!examples_mpi::mpi_build) args.fail("--rank-grid needs a build with -DRHEODEM_MPI=ON");
+    const std::string g = args.get_string("--rank-grid", "");
+    auto& d = o.rank_grid;
+    char tail = 0;
+    if (std::sscanf(g.c_str(), "%dx%dx%d%c", &d[0], &d[1], &d[2], &tail) != 3 || d[0] < 0 || d[1] < 0 || d[2] < 0)
+      args.fail("--rank-grid = '" + g + "': must be DXxDYxDZ with entries >= 0 (0: chosen), e.g. 1x2x0");
+  }
   parallel::set_threads(static_cast<int>(args.get_int("--threads", 1, 1, 4096)));
   try {
     cli::dispatch(o.contact, o.integrator, [&]<class Law, class Integrator>() {
@@ -265,8 +279,8 @@ int main(int argc, char** argv) {
         cli::require_resumed_flag(cli::flag_of(name).c_str(), saved, given);
       };
       std::optional<run_t> r;
-      if (o.resume_file.empty()) r.emplace(o.run);
-      else r.emplace(o.run, o.resume_file, check);
+      if (o.resume_file.empty()) r.emplace(o.run, examples_mpi::make_domain(o.rank_grid));
+      else r.emplace(o.run, o.resume_file, check, examples_mpi::make_domain(o.rank_grid));
       std::optional<io::vtp_series> frames;
       if (o.vtk_every > 0) frames.emplace(o.vtk_file, io::vtp_options{r->sampler.t_star()});
       advance(*r, o, frames);

@@ -5,6 +5,7 @@
 // names give one process and need no MPI.
 #pragma once
 
+#include <array>
 #include <cstdlib>
 
 #include "rheodem/core/domain.hpp"
@@ -34,6 +35,9 @@ inline int world_ranks() {
   MPI_Comm_size(MPI_COMM_WORLD, &p);
   return p;
 }
+/// The ranks of MPI_COMM_WORLD in `grid` (0 entries: chosen for the fewest ghosts).
+inline domain_t make_domain(const std::array<int, 3>& grid) { return domain_t(MPI_COMM_WORLD, grid); }
+constexpr bool mpi_build = true;
 /// After an error on one rank: a rank that stops alone would leave the others waiting in a collective.
 [[noreturn]] inline void abort_all() {
   MPI_Abort(MPI_COMM_WORLD, 1);
@@ -43,6 +47,8 @@ inline int world_ranks() {
 using domain_t = rheodem::single_domain;
 inline int start_mpi(int&, char**&) { return 0; }
 inline int world_ranks() { return 1; }
+inline domain_t make_domain(const std::array<int, 3>&) { return {}; }
+constexpr bool mpi_build = false;
 [[noreturn]] inline void abort_all() { std::exit(1); }
 #endif
 

@@ -125,8 +125,10 @@ public:
   double stepping_seconds = 0;       // wall time of the time-stepping loops (packing excluded)
   measure::first_harmonic response;  // oscillatory shear: G', G'' and the strain amplitude
 
-  /// A fresh run: pack, start the protocol, initialize.
-  explicit shear_run(const shear_run_options& o) : opt_(o), scene_(o.scene) {
+  /// A fresh run: pack, start the protocol, initialize. `domain`: the process layout (over MPI
+  /// ranks, e.g. a parallel::grid_domain with a given grid; by default its default).
+  explicit shear_run(const shear_run_options& o, Domain domain = {}) : opt_(o), scene_(o.scene) {
+    sim.domain = std::move(domain);
     o.validate();
     begin_protocol();
     setup_homogeneous_shear(sim, o.scene, &packing);
@@ -137,8 +139,9 @@ public:
   /// A run continued from a checkpoint written by save(). check(name, saved, given) is called for
   /// every parameter the options must repeat (require_same_parameters throws on a difference).
   template <class Check = require_same_parameters>
-  shear_run(const shear_run_options& o, const std::string& checkpoint_file, Check&& check = {})
+  shear_run(const shear_run_options& o, const std::string& checkpoint_file, Check&& check = {}, Domain domain = {})
       : opt_(o), scene_(o.scene) {
+    sim.domain = std::move(domain);
     o.validate();
     begin_protocol();
     resume(checkpoint_file, check);
