@@ -18,7 +18,7 @@
 // Caveat: with φ_c free, a state within ~1e-3 of φ_c makes Σr² non-smooth in φ_c (∂ln p̂_qs/∂φ_c
 // ∝ Δφ^{−1/3}); if the minimum sits on such a kink the iteration crawls and convergence_error is
 // thrown. Keep φ_c fixed, or leave such states out.
-// The functions here are templates (template <int = 0>) only so that a translation unit that
+// The functions here are templates (template <int Lazy = 0>) only so that a translation unit that
 // includes this header but calls none of them does not instantiate Eigen's solvers: header-only
 // code pays its compile time in every user's TU (docs/performance.md, compile time).
 #pragma once
@@ -67,7 +67,7 @@ inline double sample_jamming_fraction(const sample& s, const params& p) {
 /// A DEM state given with k* = k_n/(ρ_s d³ γ̇²) and its pressure and shear stress in any
 /// consistent units (e.g. the homogeneous-shear scene: d = 1, ρ_s = 6/π, γ̇ = 1), optionally the
 /// standard error of its pressure (same units; 0: unknown).
-template <int = 0>
+template <int Lazy = 0>
 inline sample dem_sample(double nu, double mu_p, double kstar, double pressure, double shear_stress,
                          double rho_s, double d, double gdot, double e = 0.0, double pressure_err = 0.0) {
   rheodem::detail::require_positive("kstar", kstar);
@@ -188,8 +188,8 @@ inline double& field(params& p, slot s) noexcept {
   return p.a_qs;
 }
 
-template <int = 0>
-inline void set(params& p, const std::vector<slot>& slots, const Eigen::VectorXd& x) {
+template <int Lazy = 0>
+inline void set(params& p, const std::vector<slot>& slots, const lazy::vecx<Lazy>& x) {
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const double v = is_log(slots[k]) ? std::exp(x(static_cast<Eigen::Index>(k))) : x(static_cast<Eigen::Index>(k));
     field(p, slots[k]) = v;
@@ -197,9 +197,9 @@ inline void set(params& p, const std::vector<slot>& slots, const Eigen::VectorXd
   }
 }
 
-template <int = 0>
-inline Eigen::VectorXd get(const params& p, const std::vector<slot>& slots) {
-  Eigen::VectorXd x(static_cast<Eigen::Index>(slots.size()));
+template <int Lazy = 0>
+inline lazy::vecx<Lazy> get(const params& p, const std::vector<slot>& slots) {
+  lazy::vecx<Lazy> x(static_cast<Eigen::Index>(slots.size()));
   params q = p;
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const double v = field(q, slots[k]);
@@ -209,12 +209,12 @@ inline Eigen::VectorXd get(const params& p, const std::vector<slot>& slots) {
 }
 
 // push_back, not insert(initializer_list): g++ 12 warns falsely (-Wstringop-overflow) on the latter.
-template <int = 0>
+template <int Lazy = 0>
 inline void append(std::vector<slot>& v, std::initializer_list<slot> l) {
   for (slot s : l) v.push_back(s);
 }
 
-template <int = 0>
+template <int Lazy = 0>
 inline std::size_t distinct_frictions(std::span<const sample> s) {
   std::set<double> m;
   for (const auto& x : s) m.insert(x.mu_p);
@@ -222,7 +222,7 @@ inline std::size_t distinct_frictions(std::span<const sample> s) {
 }
 
 /// Adds the slots of a friction-dependent law; checks that the data can determine them.
-template <int = 0>
+template <int Lazy = 0>
 inline void add_law(std::vector<slot>& slots, friction_law_fit mode, std::span<const sample> s, slot single, slot x0,
                     slot xinf, slot ref, const char* what) {
   const double distinct = static_cast<double>(distinct_frictions(s));
@@ -246,7 +246,7 @@ inline void add_law(std::vector<slot>& slots, friction_law_fit mode, std::span<c
   }
 }
 
-template <int = 0>
+template <int Lazy = 0>
 inline void require_samples(std::span<const sample> s, std::size_t n_params, bool friction) {
   if (n_params == 0) throw domain_error("fitted parameters", 0.0, ">= 1 (every option is off)");
   if (s.size() < n_params)
@@ -266,7 +266,7 @@ inline void require_samples(std::span<const sample> s, std::size_t n_params, boo
 }
 
 /// The jamming point for the fit: like jamming_fraction, with ∂φ_c/∂(slot) for the φ_c slots.
-template <int = 0>
+template <int Lazy = 0>
 inline double phi_c_and_gradient(const params& p, double mu_p, double& d0, double& dinf, double& dref) {
   if (p.phi_c_override > 0.0) {
     d0 = dinf = dref = 0.0;
@@ -282,10 +282,10 @@ inline double phi_c_and_gradient(const params& p, double mu_p, double& d0, doubl
 /// The shared solver (levenberg_marquardt.hpp), after checking that every fitted parameter moves
 /// some sample: a parameter of a regime no sample is in would make JᵀJ singular.
 template <class Residuals>
-fit::lm_result solve(Residuals&& residuals, const Eigen::VectorXd& x0, Eigen::Index n, int max_iterations,
+fit::lm_result solve(Residuals&& residuals, const lazy::type_for<Eigen::VectorXd, Residuals>& x0, Eigen::Index n, int max_iterations,
                      double tolerance, const std::vector<slot>& slots, const char* who) {
-  Eigen::VectorXd r(n);
-  Eigen::MatrixXd J(n, x0.size());
+  lazy::type_for<Eigen::VectorXd, Residuals> r(n);
+  lazy::type_for<Eigen::MatrixXd, Residuals> J(n, x0.size());
   if (residuals(x0, r, J) && J.allFinite())
     for (Eigen::Index k = 0; k < x0.size(); ++k)
       if (J.col(k).norm() == 0.0)
@@ -306,17 +306,17 @@ std::pair<double, double> relative_errors(Eigen::Index n, RelativeError&& relati
   return {std::sqrt(s2 / static_cast<double>(n)), mx};
 }
 
-template <int = 0>
-inline fit_report finish(const fit::lm_result& o, params fitted, const std::vector<slot>& slots, double rms_rel,
+template <int Lazy = 0>
+inline fit_report finish(const lazy::type<fit::lm_result, Lazy>& o, params fitted, const std::vector<slot>& slots, double rms_rel,
                          double max_rel) {
   const Eigen::Index n = o.r.size(), m = o.x.size();
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(o.J);
+  const Eigen::ColPivHouseholderQR<lazy::matx<Lazy>> qr(o.J);
   if (qr.rank() < m)
     throw domain_error("rank of the Jacobian at the fit", static_cast<double>(qr.rank()),
                        "= the number of fitted parameters (" + std::to_string(m) +
                            "): the samples do not determine every parameter");
   const double s2 = n > m ? o.r.squaredNorm() / static_cast<double>(n - m) : 0.0;
-  const Eigen::MatrixXd cov = s2 * (o.J.transpose() * o.J).inverse();
+  const lazy::matx<Lazy> cov = s2 * (o.J.transpose() * o.J).inverse();
   fit_report rep;
   set(fitted, slots, o.x);
   rep.fitted = fitted;
@@ -336,7 +336,7 @@ inline fit_report finish(const fit::lm_result& o, params fitted, const std::vect
 }  // namespace fit_detail
 
 /// Least-squares calibration of the pressure p̂(ν, μ_p, γ̂) on ln p̂, from `start`.
-template <int = 0>
+template <int Lazy = 0>
 inline fit_report fit_pressure(std::span<const sample> samples, const params& start = {},
                                const pressure_fit_options& opt = {}) {
   using fit_detail::slot;
@@ -354,7 +354,7 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
     if (fit_detail::is_log(s)) rheodem::detail::require_positive(fit_detail::slot_name(s), fit_detail::field(p0, s));
 
   const Eigen::Index n = static_cast<Eigen::Index>(samples.size());
-  auto residuals = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+  auto residuals = [&](const lazy::vecx<Lazy>& x, lazy::vecx<Lazy>& r, lazy::matx<Lazy>& J) {
     params p = p0;
     fit_detail::set(p, slots, x);
     if (!(p.phi_c_mu_ref > 0.0) || !(p.exp_qs > 0.0) || !(p.exp_int > 0.0) || !(p.exp_inertial > 0.0)) return false;
@@ -416,7 +416,7 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
 }
 
 /// Least-squares calibration of the stress ratio μ(μ_p, I) at the measured I = γ̂/√p̂, from `start`.
-template <int = 0>
+template <int Lazy = 0>
 inline fit_report fit_friction(std::span<const sample> samples, const params& start = {},
                                const friction_fit_options& opt = {}) {
   using fit_detail::slot;
@@ -432,7 +432,7 @@ inline fit_report fit_friction(std::span<const sample> samples, const params& st
     if (fit_detail::is_log(s)) rheodem::detail::require_positive(fit_detail::slot_name(s), fit_detail::field(p0, s));
 
   const Eigen::Index n = static_cast<Eigen::Index>(samples.size());
-  auto residuals = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+  auto residuals = [&](const lazy::vecx<Lazy>& x, lazy::vecx<Lazy>& r, lazy::matx<Lazy>& J) {
     params p = p0;
     fit_detail::set(p, slots, x);
     if (!(p.mu_exponent > 0.0)) return false;
@@ -472,7 +472,7 @@ struct calibration {
 };
 
 /// Both fits; the stress-ratio fit starts from the pressure fit's parameters (they share none).
-template <int = 0>
+template <int Lazy = 0>
 inline calibration calibrate(std::span<const sample> samples, const params& start = {},
                              const pressure_fit_options& popt = {}, const friction_fit_options& fopt = {}) {
   calibration c;
@@ -499,7 +499,7 @@ struct restitution_fit_options {
 /// e ≠ e_ref carry the information: F acts below jamming only, the φ_c shift on both sides.
 /// The iteration starts from β = 1 (smooth-sphere kinetic theory, p ∝ 1/(1 − e)), μ_e = 0.3 and
 /// s = 0 whatever `start` holds for the fitted ones, so that the result depends on the data alone.
-template <int = 0>
+template <int Lazy = 0>
 inline fit_report fit_restitution(std::span<const sample> samples, const params& start,
                                   const restitution_fit_options& opt) {
   using fit_detail::slot;
@@ -522,8 +522,8 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
   if (opt.weighted)
     for (const sample& s : samples) rheodem::detail::require_positive("p_rel_err (weighted fit)", s.p_rel_err);
   const Eigen::Index n = static_cast<Eigen::Index>(samples.size()), m = static_cast<Eigen::Index>(slots.size());
-  Eigen::VectorXd w = Eigen::VectorXd::Ones(n);  // 1/√(σ_i² + σ_m²) when weighted
-  auto residuals = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+  lazy::vecx<Lazy> w = lazy::vecx<Lazy>::Ones(n);  // 1/√(σ_i² + σ_m²) when weighted
+  auto residuals = [&](const lazy::vecx<Lazy>& x, lazy::vecx<Lazy>& r, lazy::matx<Lazy>& J) {
     params p = p0;
     fit_detail::set(p, slots, x);
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -575,7 +575,7 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
     // σ_m²; 0 when the DEM's errors alone already give χ²/dof ≤ 1) until σ_m² stops moving.
     if (n <= m) throw domain_error("samples (weighted fit)", static_cast<double>(n), "> the number of fitted parameters");
     const double dof = static_cast<double>(n - m);
-    Eigen::VectorXd sig2(n), raw(n);
+    lazy::vecx<Lazy> sig2(n), raw(n);
     for (Eigen::Index i = 0; i < n; ++i) sig2(i) = std::pow(samples[static_cast<std::size_t>(i)].p_rel_err, 2);
     bool converged = false;
     for (int outer = 0; outer < 100; ++outer) {
@@ -598,7 +598,7 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
     raw = o.r.cwiseQuotient(w);
     chi2_dem = (raw.array().square() / sig2.array()).sum() / dof;
   }
-  const Eigen::VectorXd raw = o.r.cwiseQuotient(w);  // unweighted ln p̂ residuals for the report
+  const lazy::vecx<Lazy> raw = o.r.cwiseQuotient(w);  // unweighted ln p̂ residuals for the report
   const auto [rms, mx] = fit_detail::relative_errors(n, [&](Eigen::Index i) { return std::expm1(raw(i)); });
   fit_report rep = fit_detail::finish(o, p0, slots, rms, mx);
   rep.rms_residual = std::sqrt(raw.squaredNorm() / static_cast<double>(n));
@@ -609,7 +609,7 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
 }
 
 /// β and μ_e of the restitution factor alone, unweighted (restitution_fit_options defaults).
-template <int = 0>
+template <int Lazy = 0>
 inline fit_report fit_restitution(std::span<const sample> samples, const params& start = {},
                                   int max_iterations = 200, double tolerance = 1e-13) {
   restitution_fit_options opt;
@@ -629,7 +629,7 @@ template <class States>
 model_error_summary model_errors(const States& states, const params& prm, double rho_s, double d, double gdot) {
   model_error_summary e;
   for (const auto& x : states) {
-    flow_state s;
+    lazy::type_for<flow_state, States> s;  // lazy instantiation (detail/lazy.hpp)
     s.nu = x.nu;
     s.mu_p = x.mu;
     s.e = x.e;

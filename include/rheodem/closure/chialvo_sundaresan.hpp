@@ -29,7 +29,7 @@
 //    They describe this project's linear spring–dashpot spheres with e = 0.7; the paper's own
 //    values may differ. The form of φ_c(μ_p) and μ_c(μ_p) (exponential in μ_p) is ours, and so
 //    are the restitution factor and the optional e-shift of φ_c (params).
-// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -167,12 +167,12 @@ struct response {
 };
 
 /// Stress of the state (ν, ∇u, μ_p, d, ρ_s) for particles of normal stiffness k_n.
-template <int = 0>
-inline response evaluate(const flow_state& s, double k_n, const params& p = {}) {
+template <int Lazy = 0>
+inline response evaluate(const lazy::type<flow_state, Lazy>& s, double k_n, const params& p = {}) {
   closure::detail::require_material(s);
   rheodem::detail::require_positive("k_n", k_n);
   rheodem::detail::require_open("nu", s.nu, 0.0, 1.0);
-  const Eigen::Matrix3d S = deviator(rate_of_strain(s.grad_u));
+  const lazy::mat3<Lazy> S = deviator(rate_of_strain(s.grad_u));
   const double g2 = 2.0 * double_dot(S, S);
   const double gabs = std::sqrt(g2);
   response r;
@@ -185,14 +185,14 @@ inline response evaluate(const flow_state& s, double k_n, const params& p = {}) 
   r.friction = stress_ratio(s.mu_p, r.inertial_number, p);
   const double eps = p.strain_rate_floor;
   const double inv = 1.0 / std::sqrt(g2 + eps * eps);
-  r.stress = r.pressure * Eigen::Matrix3d::Identity() - (2.0 * r.friction * r.pressure * inv) * S;
+  r.stress = r.pressure * lazy::mat3<Lazy>::Identity() - (2.0 * r.friction * r.pressure * inv) * S;
   r.shear_stress = r.friction * r.pressure * gabs * inv;
   return r;
 }
 
 /// Same, with the stiffness given as k* = k_n/(ρ_s d³ |γ̇|²) (the thesis' "shear rate" axis).
-template <int = 0>
-inline response evaluate_kstar(const flow_state& s, double kstar, const params& p = {}) {
+template <int Lazy = 0>
+inline response evaluate_kstar(const lazy::type<flow_state, Lazy>& s, double kstar, const params& p = {}) {
   rheodem::detail::require_positive("kstar", kstar);
   closure::detail::require_material(s);
   const double gabs = shear_rate_magnitude(s.grad_u);

@@ -14,7 +14,7 @@
 //    (Fig. 4.5: flat below ν ≈ 0.57, a sharp rise near packing, saturating), so we use the smooth
 //    monotone logistic ρ(ν) = ρ_max / (1 + exp(−(ν − ν_half)/w)), ρ_max ∈ (0, 1], w > 0, fitted by
 //    Levenberg–Marquardt in (ρ_max, ν_half, ln w).
-// The functions here are templates (template <int = 0>) only so that a translation unit that
+// The functions here are templates (template <int Lazy = 0>) only so that a translation unit that
 // includes this header but calls none of them does not instantiate Eigen's solvers: header-only
 // code pays its compile time in every user's TU (docs/performance.md, compile time).
 #pragma once
@@ -35,8 +35,8 @@
 namespace rheodem::closure::fit {
 
 /// ε̂ = ‖Kx − y‖₂ / ‖y‖₂, Eq. 4.11.
-template <int = 0>
-inline double relative_error(const Eigen::MatrixXd& K, const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+template <int Lazy = 0>
+inline double relative_error(const lazy::matx<Lazy>& K, const lazy::vecx<Lazy>& x, const lazy::vecx<Lazy>& y) {
   const double ny = y.norm();
   if (!(ny > 0.0)) throw domain_error("|y|", ny, "> 0 (relative error of an all-zero target)");
   return (K * x - y).norm() / ny;
@@ -48,26 +48,26 @@ struct linear_system {
 };
 
 /// The 6N × (2 or 3) system of 4.2 / 4.10. Throws for mismatched sizes, no samples, σ0 ≤ 0.
-template <int = 0>
-inline linear_system objective_system(std::span<const Eigen::Matrix3d> total,
-                                      std::span<const Eigen::Matrix3d> fluid, bool with_gamma) {
+template <int Lazy = 0>
+inline linear_system objective_system(std::span<const lazy::mat3<Lazy>> total,
+                                      std::span<const lazy::mat3<Lazy>> fluid, bool with_gamma) {
   if (total.size() != fluid.size())
     throw domain_error("fluid samples", static_cast<double>(fluid.size()), "as many as total samples");
   if (total.empty()) throw domain_error("samples", 0.0, ">= 1");
   const int n = static_cast<int>(total.size());
   const int m = with_gamma ? 3 : 2;
-  linear_system sys{Eigen::MatrixXd(6 * n, m), Eigen::VectorXd(6 * n)};
+  linear_system sys{lazy::matx<Lazy>(6 * n, m), lazy::vecx<Lazy>(6 * n)};
   constexpr int ii[6] = {0, 1, 2, 0, 0, 1};
   constexpr int jj[6] = {0, 1, 2, 1, 2, 2};
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const lazy::mat3<Lazy> I = lazy::mat3<Lazy>::Identity();
   for (int k = 0; k < n; ++k) {
     closure::detail::require_finite("sigma", total[k]);
     closure::detail::require_finite("sigma_fluid", fluid[k]);
     const double s0 = mean_stress(total[k]);
     if (!(s0 > 0.0)) throw domain_error("sigma0 of a sample", s0, "> 0");
-    const Eigen::Matrix3d b = total[k] / s0 - I;
-    const Eigen::Matrix3d b2 = b * b;
-    const Eigen::Matrix3d nl = b2 - (b2.trace() / 3.0) * I;
+    const lazy::mat3<Lazy> b = total[k] / s0 - I;
+    const lazy::mat3<Lazy> b2 = b * b;
+    const lazy::mat3<Lazy> nl = b2 - (b2.trace() / 3.0) * I;
     for (int c = 0; c < 6; ++c) {
       const int r = 6 * k + c;
       sys.K(r, 0) = s0 * I(ii[c], jj[c]);
@@ -87,15 +87,15 @@ struct objective_fit {
 
 /// Least-squares (α, β[, γ]) from samples (column-pivoted QR; throws if the samples do not
 /// determine every coefficient, e.g. all isotropic, which leaves β free).
-template <int = 0>
-inline objective_fit fit_objective(std::span<const Eigen::Matrix3d> total, std::span<const Eigen::Matrix3d> fluid,
+template <int Lazy = 0>
+inline objective_fit fit_objective(std::span<const lazy::mat3<Lazy>> total, std::span<const lazy::mat3<Lazy>> fluid,
                                    bool with_gamma = false) {
   const linear_system sys = objective_system(total, fluid, with_gamma);
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(sys.K);
+  const Eigen::ColPivHouseholderQR<lazy::matx<Lazy>> qr(sys.K);
   if (qr.rank() < sys.K.cols())
     throw domain_error("rank of the sample matrix", static_cast<double>(qr.rank()),
                        "= number of coefficients (samples must be anisotropic and, for gamma, varied)");
-  const Eigen::VectorXd x = qr.solve(sys.y);
+  const lazy::vecx<Lazy> x = qr.solve(sys.y);
   objective_fit f;
   f.alpha = x(0);
   f.beta = x(1);
@@ -109,7 +109,7 @@ struct polynomial_fit {
   Eigen::VectorXd coefficients;  ///< c_0, c_1, ..., c_degree
   double relative_error = 0;
 
-  template <int = 0>
+  template <int Lazy = 0>
   double operator()(double x) const noexcept {
     double v = 0.0;
     for (Eigen::Index k = coefficients.size() - 1; k >= 0; --k) v = v * x + coefficients(k);
@@ -118,15 +118,15 @@ struct polynomial_fit {
 };
 
 /// Least-squares polynomial of the given degree through (x_k, y_k) (e.g. α(ρ) with degree 3).
-template <int = 0>
+template <int Lazy = 0>
 inline polynomial_fit fit_polynomial(std::span<const double> x, std::span<const double> y, int degree = 3) {
   if (x.size() != y.size()) throw domain_error("y samples", static_cast<double>(y.size()), "as many as x samples");
   if (degree < 0) throw domain_error("degree", degree, ">= 0");
   if (x.size() < static_cast<std::size_t>(degree) + 1)
     throw domain_error("samples", static_cast<double>(x.size()), ">= degree + 1");
   const Eigen::Index n = static_cast<Eigen::Index>(x.size());
-  Eigen::MatrixXd V(n, degree + 1);
-  Eigen::VectorXd Y(n);
+  lazy::matx<Lazy> V(n, degree + 1);
+  lazy::vecx<Lazy> Y(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     rheodem::detail::require_finite("x", x[i]);
     rheodem::detail::require_finite("y", y[i]);
@@ -134,7 +134,7 @@ inline polynomial_fit fit_polynomial(std::span<const double> x, std::span<const 
     for (int k = 0; k <= degree; ++k, p *= x[i]) V(i, k) = p;
     Y(i) = y[i];
   }
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(V);
+  const Eigen::ColPivHouseholderQR<lazy::matx<Lazy>> qr(V);
   if (qr.rank() < V.cols()) throw domain_error("distinct x samples", static_cast<double>(qr.rank()), ">= degree + 1");
   polynomial_fit f;
   f.coefficients = qr.solve(Y);
@@ -157,7 +157,7 @@ struct logistic_fit {
 /// Levenberg–Marquardt fit (levenberg_marquardt.hpp) of the logistic OP curve. `guess.width <= 0` picks a start from the
 /// data (ρ_max from the largest sample, ν_half where ρ crosses half of it). Throws
 /// convergence_error if no step reduces the residual to a stationary point in max_iterations.
-template <int = 0>
+template <int Lazy = 0>
 inline logistic_fit fit_op_logistic(std::span<const double> nu, std::span<const double> rho, logistic guess = {0, 0, 0},
                                     int max_iterations = 500) {
   if (nu.size() != rho.size()) throw domain_error("rho samples", static_cast<double>(rho.size()), "as many as nu samples");
@@ -183,7 +183,7 @@ inline logistic_fit fit_op_logistic(std::span<const double> nu, std::span<const 
     }
   }
   // Parameters (ρ_max, ν_half, ln w); ρ_max outside (0, 1] is outside the model's domain.
-  auto model = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+  auto model = [&](const lazy::vecx<Lazy>& q, lazy::vecx<Lazy>& r, lazy::matx<Lazy>& J) {
     if (!(q(0) > 0.0 && q(0) <= 1.0)) return false;
     const double w = std::exp(q(2));
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -196,7 +196,7 @@ inline logistic_fit fit_op_logistic(std::span<const double> nu, std::span<const 
     }
     return true;
   };
-  const Eigen::Vector3d q0(std::clamp(guess.rho_max, 1e-6, 1.0), guess.nu_half, std::log(guess.width));
+  const lazy::vec3<Lazy> q0(std::clamp(guess.rho_max, 1e-6, 1.0), guess.nu_half, std::log(guess.width));
   const lm_result o = levenberg_marquardt(model, q0, n, {max_iterations, 1e-12, "fit::fit_op_logistic"});
   return {{o.x(0), o.x(1), std::exp(o.x(2))}, std::sqrt(o.r.squaredNorm() / static_cast<double>(n)), o.iterations};
 }

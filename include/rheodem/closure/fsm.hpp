@@ -12,7 +12,7 @@
 // constant_mod.f), ν_min = 0.5 (MFIX EPS_F_MIN), φ = 28.5° (OpenFOAM JJ tutorial; not confirmed
 // from S&S 2003 itself), ν_max = 0.65. In simple shear the reduced form gives τ/p_c = sin φ at any
 // γ̇: the stress is rate-independent. S = 0 is regularised as √(S:S + ε²), ε = strain_rate_floor.
-// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -62,37 +62,37 @@ inline double critical_pressure(double nu, const params& p = {}) {
 inline double sin_phi(const params& p) noexcept { return std::sin(p.phi_deg * std::numbers::pi / 180.0); }
 
 /// Reduced form (4.33): σ = p_c [I − √2 sinφ S/√(S:S + ε²)], compression-positive.
-template <int = 0>
-inline Eigen::Matrix3d stress(const flow_state& st, const params& p = {}) {
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> stress(const lazy::type<flow_state, Lazy>& st, const params& p = {}) {
   closure::detail::require_finite("grad_u", st.grad_u);
   const double pc = critical_pressure(st.nu, p);
-  const Eigen::Matrix3d S = deviator(rate_of_strain(st.grad_u));
+  const lazy::mat3<Lazy> S = deviator(rate_of_strain(st.grad_u));
   const double eps = p.strain_rate_floor;
   const double norm = std::sqrt(double_dot(S, S) + eps * eps);
-  return pc * (Eigen::Matrix3d::Identity() - (std::sqrt(2.0) * sin_phi(p) / norm) * S);
+  return pc * (lazy::mat3<Lazy>::Identity() - (std::sqrt(2.0) * sin_phi(p) / norm) * S);
 }
 
 /// Full S&S 2003 form with dilatancy exponent n and the Savage fluctuation term T/d².
-template <int = 0>
-inline Eigen::Matrix3d stress_full(const flow_state& st, const params& p = {}) {
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> stress_full(const lazy::type<flow_state, Lazy>& st, const params& p = {}) {
   closure::detail::require_finite("grad_u", st.grad_u);
   rheodem::detail::require_non_negative("T", st.T);
   rheodem::detail::require_positive("d", st.d);
   if (!(p.n_compaction > 1.0)) throw domain_error("n_compaction", p.n_compaction, "> 1");
   const double pc = critical_pressure(st.nu, p);
-  if (pc == 0.0) return Eigen::Matrix3d::Zero();
-  const Eigen::Matrix3d D = rate_of_strain(st.grad_u);
-  const Eigen::Matrix3d S = deviator(D);
+  if (pc == 0.0) return lazy::mat3<Lazy>::Zero();
+  const lazy::mat3<Lazy> D = rate_of_strain(st.grad_u);
+  const lazy::mat3<Lazy> S = deviator(D);
   const double divu = D.trace();
   const double sphi = sin_phi(p);
   const double eps = p.strain_rate_floor;
   const double zeta = std::sqrt(double_dot(S, S) + st.T / (st.d * st.d) + eps * eps);
   const double n = divu >= 0.0 ? std::sqrt(3.0) / (2.0 * sphi) : p.n_compaction;
   const double bracket = 1.0 - divu / (n * std::sqrt(2.0) * sphi * zeta);
-  if (bracket <= 0.0) return Eigen::Matrix3d::Zero();
+  if (bracket <= 0.0) return lazy::mat3<Lazy>::Zero();
   const double Pf = pc * std::pow(bracket, n - 1.0);
   const double mu_f = std::sqrt(2.0) * Pf * sphi * (n - (n - 1.0) * std::pow(Pf / pc, 1.0 / (n - 1.0))) / (2.0 * zeta);
-  return Pf * Eigen::Matrix3d::Identity() - 2.0 * mu_f * S;
+  return Pf * lazy::mat3<Lazy>::Identity() - 2.0 * mu_f * S;
 }
 
 }  // namespace rheodem::closure::fsm

@@ -6,7 +6,7 @@
 //
 // The γ term is traceless, so tr σ^f = 3ασ0 for every γ. With γ = 0 the model is linear and is
 // inverted by rop::total_from_fluid / total_from_solid with these α, β.
-// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -32,22 +32,22 @@ inline coefficients gao_coefficients(double rho, double gamma = 0.0) {
 
 /// Fluidlike stress (4.2). Needs σ0 = tr σ/3 > 0 (b is normalised by it; granular stress is
 /// compressive).
-template <int = 0>
-inline Eigen::Matrix3d fluid_stress(const Eigen::Matrix3d& sigma, const coefficients& c) {
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> fluid_stress(const lazy::mat3<Lazy>& sigma, const coefficients& c) {
   closure::detail::require_finite("sigma", sigma);
   rheodem::detail::require_finite("alpha", c.alpha);
   rheodem::detail::require_finite("beta", c.beta);
   rheodem::detail::require_finite("gamma", c.gamma);
   const double s0 = mean_stress(sigma);
   if (!(s0 > 0.0)) throw domain_error("sigma0 (tr sigma / 3)", s0, "> 0 (compression-positive stress)");
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  const Eigen::Matrix3d b = sigma / s0 - I;                               // (4.6)
-  const Eigen::Matrix3d b2 = b * b;                                       // (4.7)
+  const lazy::mat3<Lazy> I = lazy::mat3<Lazy>::Identity();
+  const lazy::mat3<Lazy> b = sigma / s0 - I;                               // (4.6)
+  const lazy::mat3<Lazy> b2 = b * b;                                       // (4.7)
   return s0 * (c.alpha * I + c.beta * b + c.gamma * (b2 - (b2.trace() / 3.0) * I));  // (4.2), (4.8)
 }
 
-template <int = 0>
-inline rop::parts split(const Eigen::Matrix3d& sigma, const coefficients& c) {
+template <int Lazy = 0>
+inline rop::parts split(const lazy::mat3<Lazy>& sigma, const coefficients& c) {
   rop::parts out;
   out.fluid = fluid_stress(sigma, c);
   out.solid = sigma - out.fluid;  // (4.3)

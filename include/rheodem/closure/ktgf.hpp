@@ -14,7 +14,7 @@
 //   J     = 48/√π η(1−η) ρ_s ν² g0 T^{3/2} / d                                 (4.25)
 // with η = (1+e)/2 (4.20). Every coefficient is a power of T times a function of ν alone, which
 // `scaled_coefficients` exposes so the PTE can be solved in closed form (pte.hpp).
-// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -111,15 +111,15 @@ inline double conductivity(const flow_state& s, const params& p = {}) { return e
 inline double dissipation(const flow_state& s, const params& p = {}) { return evaluate(s, p).dissipation; }
 
 /// Fluidlike stress σ^f = [p − η μ_b tr D] I − 2 μ_s S (4.16 corrected), compression-positive.
-template <int = 0>
-inline Eigen::Matrix3d stress(const flow_state& s, const params& p = {}) {
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> stress(const lazy::type<flow_state, Lazy>& s, const params& p = {}) {
   closure::detail::require_finite("grad_u", s.grad_u);
   detail::check_T(s.T);
   const scaled c = scaled_coefficients(s, p);
   const double rt = std::sqrt(s.T);
-  const Eigen::Matrix3d D = rate_of_strain(s.grad_u);
+  const lazy::mat3<Lazy> D = rate_of_strain(s.grad_u);
   const double iso = c.p_T * s.T - c.eta_mu_b_T * rt * D.trace();
-  return iso * Eigen::Matrix3d::Identity() - 2.0 * c.mu_s_T * rt * deviator(D);
+  return iso * lazy::mat3<Lazy>::Identity() - 2.0 * c.mu_s_T * rt * deviator(D);
 }
 
 }  // namespace rheodem::closure::ktgf

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <string>
 
+#include "rheodem/closure/detail/lazy.hpp"
 #include "rheodem/core/error.hpp"
 
 namespace rheodem::closure::fit {
@@ -44,29 +45,31 @@ struct lm_result {
 /// rejected). Throws domain_error if the model is not finite at the start, convergence_error after
 /// max_iterations.
 template <class Model>
-lm_result levenberg_marquardt(Model&& model, Eigen::VectorXd x, Eigen::Index n, const lm_options& opt = {}) {
+lm_result levenberg_marquardt(Model&& model, lazy::type_for<Eigen::VectorXd, Model> x, Eigen::Index n, const lm_options& opt = {}) {
+  using vecx = lazy::type_for<Eigen::VectorXd, Model>;  // lazy instantiation (detail/lazy.hpp)
+  using matx = lazy::type_for<Eigen::MatrixXd, Model>;
   rheodem::detail::require_positive("max_iterations", opt.max_iterations);
   const Eigen::Index m = x.size();
-  Eigen::VectorXd r(n), rt(n);
-  Eigen::MatrixXd J(n, m), Jt(n, m);
+  vecx r(n), rt(n);
+  matx J(n, m), Jt(n, m);
   if (!model(x, r, J) || !r.allFinite() || !J.allFinite())
     throw domain_error(std::string(opt.who) + ": model at the start parameters", 0.0, "finite for every sample");
   double cost = r.squaredNorm(), damping = 1e-3;
   for (int it = 1; it <= opt.max_iterations; ++it) {
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    const Eigen::VectorXd g = J.transpose() * r;
+    const matx JtJ = J.transpose() * J;
+    const vecx g = J.transpose() * r;
     bool accepted = false;
     for (int tries = 0; tries < 60 && !accepted; ++tries) {
-      Eigen::MatrixXd A = JtJ;
+      matx A = JtJ;
       A.diagonal() *= (1.0 + damping);
-      const Eigen::VectorXd step = A.ldlt().solve(-g);
+      const vecx step = A.ldlt().solve(-g);
       if (!step.allFinite()) {
         damping *= 4.0;
         continue;
       }
-      const Eigen::VectorXd xn = x + step;
+      const vecx xn = x + step;
       if (model(xn, rt, Jt) && rt.allFinite() && Jt.allFinite() && rt.squaredNorm() <= cost) {
-        const bool small = step.lpNorm<Eigen::Infinity>() <= opt.tolerance * (1.0 + x.lpNorm<Eigen::Infinity>());
+        const bool small = step.template lpNorm<Eigen::Infinity>() <= opt.tolerance * (1.0 + x.template lpNorm<Eigen::Infinity>());
         const double old = cost;
         x = xn;
         r = rt;

@@ -6,7 +6,7 @@
 // The thesis omits the viscosity scale η0 [Pa·s]; default 1 (reduced units), ν_max = 0.65. The
 // model has no pressure; as a tensor it is the deviatoric σ = −2η S (τ = η γ̇ in simple shear).
 // The exponent 1.75 is taken from the thesis and was not checked against the PRL.
-// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -37,17 +37,17 @@ inline double viscosity(double nu, const params& p = {}) {
 }
 
 /// σ = −2 η S, compression-positive (deviatoric only).
-template <int = 0>
-inline Eigen::Matrix3d stress(const flow_state& s, const params& p = {}) {
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> stress(const lazy::type<flow_state, Lazy>& s, const params& p = {}) {
   closure::detail::require_finite("grad_u", s.grad_u);
   return -2.0 * viscosity(s.nu, p) * deviator(rate_of_strain(s.grad_u));
 }
 
 /// τ = η |γ̇| (4.35), with |γ̇| = √(2 S:S).
-template <int = 0>
-inline double shear_stress(const flow_state& s, const params& p = {}) {
+template <int Lazy = 0>
+inline double shear_stress(const lazy::type<flow_state, Lazy>& s, const params& p = {}) {
   closure::detail::require_finite("grad_u", s.grad_u);
-  const Eigen::Matrix3d S = deviator(rate_of_strain(s.grad_u));
+  const lazy::mat3<Lazy> S = deviator(rate_of_strain(s.grad_u));
   return viscosity(s.nu, p) * std::sqrt(2.0 * double_dot(S, S));
 }
 

@@ -9,7 +9,7 @@
 // incompressible; for a compressible ∇u the direction is taken from the deviator S, so that
 // tr σ/3 = P always. At |γ̇| → 0 the direction is regularised with √(2 S:S + ε²).
 // P is supplied (Jop–DEM) or taken from the KTGF at the PTE steady temperature (Jop–KT).
-// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -62,18 +62,18 @@ struct response {
 };
 
 /// Stress at pressure P for the state's ∇u, d, ρ_s (Jop–DEM when P comes from DEM).
-template <int = 0>
-inline response evaluate(const flow_state& s, double P, const params& p = {}) {
+template <int Lazy = 0>
+inline response evaluate(const lazy::type<flow_state, Lazy>& s, double P, const params& p = {}) {
   check(p);
   closure::detail::require_finite("grad_u", s.grad_u);
-  const Eigen::Matrix3d S = deviator(rate_of_strain(s.grad_u));
+  const lazy::mat3<Lazy> S = deviator(rate_of_strain(s.grad_u));
   const double g2 = 2.0 * double_dot(S, S);
   const double gabs = std::sqrt(g2);
   const double I = inertial_number(gabs, P, s.d, s.rho_s);
   const double mu = friction(I, p);
   const double eps = p.strain_rate_floor;
   response r;
-  r.stress = P * Eigen::Matrix3d::Identity() - (mu * P * 2.0 / std::sqrt(g2 + eps * eps)) * S;
+  r.stress = P * lazy::mat3<Lazy>::Identity() - (mu * P * 2.0 / std::sqrt(g2 + eps * eps)) * S;
   r.inertial_number = I;
   r.friction = mu;
   r.pressure = P;
@@ -82,8 +82,8 @@ inline response evaluate(const flow_state& s, double P, const params& p = {}) {
 }
 
 /// Jop–KT: P = Lun pressure at the PTE steady temperature of the state (state.T is ignored).
-template <int = 0>
-inline response evaluate_kt(const flow_state& s, const pte::options& o = {}, const params& p = {}) {
+template <int Lazy = 0>
+inline response evaluate_kt(const lazy::type<flow_state, Lazy>& s, const pte::options& o = {}, const params& p = {}) {
   const flow_state st = pte::with_steady_temperature(s, o);
   return evaluate(st, ktgf::pressure(st, o.kt), p);
 }

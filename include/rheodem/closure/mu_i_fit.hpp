@@ -10,7 +10,7 @@
 // reduced chi-square (the convention of scipy's curve_fit with absolute_sigma = False): the scatter
 // of the data about the law enters even when the error bars underestimate it. ln I0 is fitted so
 // that I0 stays positive; its error is carried to I0 by the delta method.
-// The functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// The functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -47,7 +47,7 @@ struct dilatancy_fit {
 namespace fit_detail {
 
 /// The weights 1/σ (all 1 without errors); a non-positive or non-finite σ is refused.
-template <int = 0>
+template <int Lazy = 0>
 inline std::vector<double> inverse_sigmas(std::span<const double> err, std::size_t n, const char* name) {
   std::vector<double> w(n, 1.0);
   if (err.empty()) return w;
@@ -61,7 +61,7 @@ inline std::vector<double> inverse_sigmas(std::span<const double> err, std::size
   return w;
 }
 
-template <int = 0>
+template <int Lazy = 0>
 inline void require_samples(std::span<const double> I, std::span<const double> y, std::size_t min_n, const char* y_name) {
   if (I.size() != y.size())
     throw domain_error(std::string("size of ") + y_name, static_cast<double>(y.size()),
@@ -79,16 +79,16 @@ inline void require_samples(std::span<const double> I, std::span<const double> y
 
 /// Weighted least-squares μ_s, μ_2, I0 from samples (I_k, μ_k ± σ_k); `start` is the first guess
 /// (default: the glass-bead constants of mu_i.hpp). Needs at least 4 samples spread in I.
-template <int = 0>
+template <int Lazy = 0>
 friction_fit fit_friction(std::span<const double> I, std::span<const double> mu, std::span<const double> mu_err = {},
                           const params& start = {}) {
   fit_detail::require_samples(I, mu, 4, "mu");
   check(start);
   const std::size_t n = I.size();
   const std::vector<double> w = fit_detail::inverse_sigmas(mu_err, n, "mu_err");
-  Eigen::VectorXd x(3);
+  lazy::vecx<Lazy> x(3);
   x << start.mu_s, start.mu_2, std::log(start.I0);
-  auto model = [&](const Eigen::VectorXd& p, Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+  auto model = [&](const lazy::vecx<Lazy>& p, lazy::vecx<Lazy>& r, lazy::matx<Lazy>& J) {
     const double ms = p(0), m2 = p(1), i0 = std::exp(p(2));
     if (!(ms >= 0 && m2 >= ms) || !std::isfinite(i0)) return false;
     for (std::size_t k = 0; k < n; ++k) {
@@ -105,13 +105,13 @@ friction_fit fit_friction(std::span<const double> I, std::span<const double> mu,
   opt.who = "mu_i::fit_friction";
   const fit::lm_result o = fit::levenberg_marquardt(model, x, static_cast<Eigen::Index>(n), opt);
   const Eigen::Index m = 3;
-  const Eigen::MatrixXd JtJ = o.J.transpose() * o.J;
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(JtJ);
+  const lazy::matx<Lazy> JtJ = o.J.transpose() * o.J;
+  const Eigen::FullPivLU<lazy::matx<Lazy>> lu(JtJ);
   if (lu.rank() < m)
     throw domain_error("rank of the fit's normal matrix", static_cast<double>(lu.rank()),
                        "= 3: the samples do not determine mu_s, mu_2 and I0 (spread them over I)");
   const double s2 = o.r.squaredNorm() / static_cast<double>(static_cast<Eigen::Index>(n) - m);
-  const Eigen::MatrixXd cov = s2 * lu.inverse();
+  const lazy::matx<Lazy> cov = s2 * lu.inverse();
   friction_fit f;
   f.fitted = start;
   f.fitted.mu_s = o.x(0);
@@ -128,7 +128,7 @@ friction_fit fit_friction(std::span<const double> I, std::span<const double> mu,
 }
 
 /// Weighted linear least squares φ = φ_c − a I from samples (I_k, φ_k ± σ_k); at least 3 samples.
-template <int = 0>
+template <int Lazy = 0>
 dilatancy_fit fit_dilatancy(std::span<const double> I, std::span<const double> phi, std::span<const double> phi_err = {}) {
   fit_detail::require_samples(I, phi, 3, "phi");
   const std::size_t n = I.size();

@@ -11,7 +11,7 @@
 // errors. Unweighted: w_i = 1, s² = Σr²/(N − m). Levenberg–Marquardt (levenberg_marquardt.hpp) with
 // an analytic Jacobian; linearised standard errors s √diag((JᵀJ)⁻¹), by the delta method for the
 // constants fitted as logarithms.
-// Templates (template <int = 0>) so that a TU that includes this header but calls nothing does not
+// Templates (template <int Lazy = 0>) so that a TU that includes this header but calls nothing does not
 // instantiate Eigen's solvers (flow_state.hpp).
 #pragma once
 
@@ -72,16 +72,16 @@ inline std::array<double*, n_params> fields(params& p) {
           &p.width_kstar_exponent, &p.width_restitution, &p.width_friction_exponent, &p.rise_exponent};
 }
 
-template <int = 0>
-inline Eigen::VectorXd get(params p) {
+template <int Lazy = 0>
+inline lazy::vecx<Lazy> get(params p) {
   const auto f = fields(p);
-  Eigen::VectorXd x(n_params);
+  lazy::vecx<Lazy> x(n_params);
   for (int k = 0; k < n_params; ++k) x(k) = is_log[k] ? std::log(*f[k]) : *f[k];
   return x;
 }
 
-template <int = 0>
-inline void set(params& p, const Eigen::VectorXd& x) {
+template <int Lazy = 0>
+inline void set(params& p, const lazy::vecx<Lazy>& x) {
   const auto f = fields(p);
   for (int k = 0; k < n_params; ++k) *f[k] = is_log[k] ? std::exp(x(k)) : x(k);
 }
@@ -91,7 +91,7 @@ inline void set(params& p, const Eigen::VectorXd& x) {
 /// The eight constants of the closure from DEM states, from `start` (its jamming point and
 /// reference scales are kept). Needs ≥ 9 states (≥ 10 weighted), with ≥ 2 distinct μ_p, k* and e
 /// among those below the jamming point; every op > 0 (op_err > 0 when weighted).
-template <int = 0>
+template <int Lazy = 0>
 inline fit_report fit(std::span<const sample> samples, const params& start = {}, const fit_options& opt = {}) {
   namespace fd = fit_detail;
   check(start);
@@ -119,8 +119,8 @@ inline fit_report fit(std::span<const sample> samples, const params& start = {},
   if (distinct(ks) < 2) throw domain_error("distinct kstar below jamming", distinct(ks), ">= 2");
   if (distinct(es) < 2) throw domain_error("distinct e below jamming", distinct(es), ">= 2");
 
-  Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
-  auto residuals = [&](const Eigen::VectorXd& x, Eigen::VectorXd& r, Eigen::MatrixXd& J) {
+  lazy::vecx<Lazy> w = lazy::vecx<Lazy>::Ones(n);
+  auto residuals = [&](const lazy::vecx<Lazy>& x, lazy::vecx<Lazy>& r, lazy::matx<Lazy>& J) {
     params p = start;
     fd::set(p, x);
     if (!(p.rise_exponent > 1.0)) return false;  // outside the law's domain: the step is rejected
@@ -160,7 +160,7 @@ inline fit_report fit(std::span<const sample> samples, const params& start = {},
   if (opt.weighted) {
     // alternate the fit and σ_m² (root of Σ r_i²/(σ_i² + σ_m²) = N − m) until σ_m² settles
     const double dof = static_cast<double>(n - m);
-    Eigen::VectorXd sig2(n), raw(n);
+    lazy::vecx<Lazy> sig2(n), raw(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       const sample& s = samples[static_cast<std::size_t>(i)];
       sig2(i) = std::pow(s.op_err / s.op, 2);
@@ -186,12 +186,12 @@ inline fit_report fit(std::span<const sample> samples, const params& start = {},
     raw = o.r.cwiseQuotient(w);
     chi2_dem = (raw.array().square() / sig2.array()).sum() / dof;
   }
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(o.J);
+  const Eigen::ColPivHouseholderQR<lazy::matx<Lazy>> qr(o.J);
   if (qr.rank() < m)
     throw domain_error("rank of the Jacobian at the fit", static_cast<double>(qr.rank()),
                        "= 8: the samples do not determine every constant");
   const double s2 = o.r.squaredNorm() / static_cast<double>(n - m);
-  const Eigen::MatrixXd cov = s2 * (o.J.transpose() * o.J).inverse();
+  const lazy::matx<Lazy> cov = s2 * (o.J.transpose() * o.J).inverse();
   fit_report rep;
   rep.fitted = start;
   fd::set(rep.fitted, o.x);
@@ -200,7 +200,7 @@ inline fit_report fit(std::span<const sample> samples, const params& start = {},
     const double v = fd::is_log[k] ? std::exp(o.x(k)) : o.x(k);
     rep.values.push_back({fd::names[k], v, fd::is_log[k] ? v * sd : sd});
   }
-  const Eigen::VectorXd raw = o.r.cwiseQuotient(w);
+  const lazy::vecx<Lazy> raw = o.r.cwiseQuotient(w);
   std::vector<double> rel(samples.size());
   double sum2 = 0;
   for (Eigen::Index i = 0; i < n; ++i) {

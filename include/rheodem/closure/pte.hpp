@@ -17,7 +17,7 @@
 // (γ̇² in simple shear): it doubles the production and is what reproduces the thesis' Table 4.1
 // "PTE solution" column through Eq. 4.28 (docs/physics.md, Table 4.1 and corrections (e)). Use
 // it only for that.
-// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -77,8 +77,8 @@ struct balance {
 };
 
 namespace detail {
-template <int = 0>
-inline double shear_invariant(const Eigen::Matrix3d& A, strain_invariant inv) noexcept {
+template <int Lazy = 0>
+inline double shear_invariant(const lazy::mat3<Lazy>& A, strain_invariant inv) noexcept {
   const double aa = double_dot(A, A);
   return inv == strain_invariant::gdot_squared ? 2.0 * aa : aa;
 }
@@ -91,12 +91,12 @@ inline double relative_residual(const balance& b, double T) noexcept {
 
 /// Builds the balance; throws domain_error for an invalid state, and for e = 1 (J_coll ≡ 0: no
 /// steady state exists under shear, T grows without bound).
-template <int = 0>
-inline balance make_balance(const flow_state& s, const options& o = {}) {
+template <int Lazy = 0>
+inline balance make_balance(const lazy::type<flow_state, Lazy>& s, const options& o = {}) {
   closure::detail::require_material(s);
   const ktgf::scaled k = ktgf::scaled_coefficients(s, o.kt);
   if (!(k.J_T > 0.0)) throw domain_error("e", s.e, "< 1 for a steady temperature (J_coll = 0 at e = 1)");
-  const Eigen::Matrix3d D = rate_of_strain(s.grad_u);
+  const lazy::mat3<Lazy> D = rate_of_strain(s.grad_u);
   const double trD = D.trace();
   balance b;
   b.a = -k.p_T * trD;
@@ -108,8 +108,8 @@ inline balance make_balance(const flow_state& s, const options& o = {}) {
 
 /// Algebraic granular temperature (4.28–4.32), MFIX `GT_ALGEBRAIC`; "S_ii" and "S_ijS_ij" there
 /// are tr D and D:D of the full D (MFIX GT_ALGEBRAIC; docs/physics.md, corrections (g)).
-template <int = 0>
-inline double algebraic_temperature(const flow_state& s, const options& o = {}) {
+template <int Lazy = 0>
+inline double algebraic_temperature(const lazy::type<flow_state, Lazy>& s, const options& o = {}) {
   closure::detail::require_material(s);
   if (!(s.e < 1.0)) throw domain_error("e", s.e, "< 1 for the algebraic temperature (K4 = 0 at e = 1)");
   const ktgf::scaled k = ktgf::scaled_coefficients(s, o.kt);  // validates ν and supplies g0
@@ -122,7 +122,7 @@ inline double algebraic_temperature(const flow_state& s, const options& o = {}) 
                      8.0 * nu * g0 * (1.0 + e) / (5.0 * sqpi));                        // (4.31)
   const double K2 = 4.0 * d * rs * (1.0 + e) * nu * g0 / (3.0 * sqpi) - 2.0 / 3.0 * K3;  // (4.30)
   const double K4 = 12.0 * (1.0 - e * e) * rs * g0 / (d * sqpi);                      // (4.32)
-  const Eigen::Matrix3d D = rate_of_strain(s.grad_u);
+  const lazy::mat3<Lazy> D = rate_of_strain(s.grad_u);
   const double trD = D.trace();
   const double DD = detail::shear_invariant(D, o.invariant);
   const double disc = K1 * K1 * trD * trD * nu * nu + 4.0 * K4 * nu * (K2 * trD * trD + 2.0 * K3 * DD);
@@ -140,8 +140,8 @@ struct newton_options {
 /// Steady temperature by Newton on x = √T for r(x) = a x + c − J x² (the balance divided by √T),
 /// safeguarded by bisection inside a bracket [lo, hi] with r(lo) ≥ 0 > r(hi): r is concave with
 /// r(0) = c ≥ 0, so the positive root is unique and any positive start converges.
-template <int = 0>
-inline result steady_temperature(const flow_state& s, const options& o = {}, const newton_options& n = {}) {
+template <int Lazy = 0>
+inline result steady_temperature(const lazy::type<flow_state, Lazy>& s, const options& o = {}, const newton_options& n = {}) {
   const balance b = make_balance(s, o);
   rheodem::detail::require_finite("T0", n.T0);
   rheodem::detail::require_positive("rel_tol", n.rel_tol);
@@ -184,8 +184,8 @@ struct euler_options {
 /// the stability bound 2/λ of the linearised balance first (domain_error if violated); the
 /// automatic one is dt_fraction/λ. Throws convergence_error when max_steps is reached or T leaves
 /// (0, ∞).
-template <int = 0>
-inline result explicit_euler(const flow_state& s, const options& o = {}, const euler_options& eo = {}) {
+template <int Lazy = 0>
+inline result explicit_euler(const lazy::type<flow_state, Lazy>& s, const options& o = {}, const euler_options& eo = {}) {
   const balance b = make_balance(s, o);
   rheodem::detail::require_finite("dt", eo.dt);
   rheodem::detail::require_open("dt_fraction", eo.dt_fraction, 0.0, 2.0);
@@ -214,7 +214,7 @@ inline result explicit_euler(const flow_state& s, const options& o = {}, const e
 }
 
 /// The state with T replaced by the steady temperature (Newton solver).
-template <int = 0>
+template <int Lazy = 0>
 inline flow_state with_steady_temperature(flow_state s, const options& o = {}) {
   s.T = steady_temperature(s, o).T;
   return s;

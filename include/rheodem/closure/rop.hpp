@@ -15,7 +15,7 @@
 // noise) becomes a 100 % error in σ.
 //
 // The split is linear in σ, so it needs no σ0 ≠ 0 and commutes with rotations (objective).
-// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,34 +53,34 @@ struct parts {
 };
 
 /// Linear objective split with given coefficients (4.12–4.13; also Gao's 4.2–4.3 with γ = 0).
-template <int = 0>
-inline parts split(const Eigen::Matrix3d& sigma, double a, double b) {
+template <int Lazy = 0>
+inline parts split(const lazy::mat3<Lazy>& sigma, double a, double b) {
   closure::detail::require_finite("sigma", sigma);
   rheodem::detail::require_finite("alpha", a);
   rheodem::detail::require_finite("beta", b);
   const double s0 = mean_stress(sigma);
   parts out;
-  out.fluid = b * sigma + ((a - b) * s0) * Eigen::Matrix3d::Identity();
+  out.fluid = b * sigma + ((a - b) * s0) * lazy::mat3<Lazy>::Identity();
   out.solid = sigma - out.fluid;
   return out;
 }
 /// ROP split at order parameter ρ.
-template <int = 0>
-inline parts split(const Eigen::Matrix3d& sigma, double rho) { return split(sigma, alpha(rho), beta(rho)); }
+template <int Lazy = 0>
+inline parts split(const lazy::mat3<Lazy>& sigma, double rho) { return split(sigma, alpha(rho), beta(rho)); }
 
 /// Total stress from the fluidlike part: σ0 = tr σ^f/(3α), σ = (σ^f − (α−β) σ0 I)/β.
-template <int = 0>
-inline Eigen::Matrix3d total_from_fluid(const Eigen::Matrix3d& fluid, double a, double b) {
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> total_from_fluid(const lazy::mat3<Lazy>& fluid, double a, double b) {
   closure::detail::require_finite("sigma_fluid", fluid);
   rheodem::detail::require_finite("alpha", a);
   rheodem::detail::require_finite("beta", b);
   if (!(a > 0.0)) throw domain_error("alpha", a, "> 0 for the fluid-side inverse");
   if (!(b > 0.0)) throw domain_error("beta", b, "> 0 for the fluid-side inverse");
   const double s0 = fluid.trace() / (3.0 * a);
-  return (fluid - ((a - b) * s0) * Eigen::Matrix3d::Identity()) / b;
+  return (fluid - ((a - b) * s0) * lazy::mat3<Lazy>::Identity()) / b;
 }
-template <int = 0>
-inline Eigen::Matrix3d total_from_fluid(const Eigen::Matrix3d& fluid, double rho) {
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> total_from_fluid(const lazy::mat3<Lazy>& fluid, double rho) {
   check_op(rho);
   if (!(rho < beta_root)) {
     throw domain_error("rho (order parameter)", rho,
@@ -90,8 +90,8 @@ inline Eigen::Matrix3d total_from_fluid(const Eigen::Matrix3d& fluid, double rho
 }
 
 /// Total stress from the solidlike part: σ0 = tr σ^s/(3(1−α)), σ = (σ^s − (β−α) σ0 I)/(1−β).
-template <int = 0>
-inline Eigen::Matrix3d total_from_solid(const Eigen::Matrix3d& solid, double a, double b) {
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> total_from_solid(const lazy::mat3<Lazy>& solid, double a, double b) {
   closure::detail::require_finite("sigma_solid", solid);
   rheodem::detail::require_finite("alpha", a);
   rheodem::detail::require_finite("beta", b);
@@ -100,10 +100,10 @@ inline Eigen::Matrix3d total_from_solid(const Eigen::Matrix3d& solid, double a, 
   if (!(1.0 - b >= solid_inverse_min))
     throw domain_error("1 - beta", 1.0 - b, ">= 1e-3 for the solid-side inverse (amplification <= 1000)");
   const double s0 = solid.trace() / (3.0 * (1.0 - a));
-  return (solid - ((b - a) * s0) * Eigen::Matrix3d::Identity()) / (1.0 - b);
+  return (solid - ((b - a) * s0) * lazy::mat3<Lazy>::Identity()) / (1.0 - b);
 }
-template <int = 0>
-inline Eigen::Matrix3d total_from_solid(const Eigen::Matrix3d& solid, double rho) {
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> total_from_solid(const lazy::mat3<Lazy>& solid, double rho) {
   return total_from_solid(solid, alpha(rho), beta(rho));
 }
 

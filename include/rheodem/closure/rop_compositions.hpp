@@ -3,7 +3,7 @@
 //   ROP-KT : σ^f from the KTGF (ktgf.hpp) at the state's T, or at the PTE steady T;
 //   ROP-FSM: σ^s from the FSM (fsm.hpp), reduced 4.33 form or full S&S form;
 //   ROP-DEM: σ^f or σ^s measured in DEM.
-// Eigen-using functions are templates (template <int = 0>), instantiated only where called: flow_state.hpp.
+// Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,8 +22,8 @@ struct composed {
 };
 
 /// ROP-KT at the state's temperature.
-template <int = 0>
-inline composed rop_kt(const flow_state& s, const ktgf::params& kt = {}) {
+template <int Lazy = 0>
+inline composed rop_kt(const lazy::type<flow_state, Lazy>& s, const ktgf::params& kt = {}) {
   composed c;
   c.fluid = ktgf::stress(s, kt);
   c.total = total_from_fluid(c.fluid, s.op);
@@ -33,16 +33,16 @@ inline composed rop_kt(const flow_state& s, const ktgf::params& kt = {}) {
 }
 
 /// ROP-KT at the PTE steady temperature (the thesis' flow chart, Fig. 4.6); state.T is ignored.
-template <int = 0>
-inline composed rop_kt_steady(const flow_state& s, const pte::options& o = {}) {
+template <int Lazy = 0>
+inline composed rop_kt_steady(const lazy::type<flow_state, Lazy>& s, const pte::options& o = {}) {
   return rop_kt(pte::with_steady_temperature(s, o), o.kt);
 }
 
 enum class fsm_form { reduced_4_33, full_ss2003 };
 
 /// ROP-FSM: σ^s from the FSM, total from the solid-side inverse.
-template <int = 0>
-inline composed rop_fsm(const flow_state& s, const fsm::params& f = {}, fsm_form form = fsm_form::reduced_4_33) {
+template <int Lazy = 0>
+inline composed rop_fsm(const lazy::type<flow_state, Lazy>& s, const fsm::params& f = {}, fsm_form form = fsm_form::reduced_4_33) {
   composed c;
   c.solid = form == fsm_form::reduced_4_33 ? fsm::stress(s, f) : fsm::stress_full(s, f);
   c.total = total_from_solid(c.solid, s.op);
@@ -52,10 +52,10 @@ inline composed rop_fsm(const flow_state& s, const fsm::params& f = {}, fsm_form
 }
 
 /// ROP-DEM: total stress from a measured fluidlike part at order parameter ρ.
-template <int = 0>
-inline Eigen::Matrix3d rop_dem_from_fluid(const Eigen::Matrix3d& fluid, double rho) { return total_from_fluid(fluid, rho); }
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> rop_dem_from_fluid(const lazy::mat3<Lazy>& fluid, double rho) { return total_from_fluid(fluid, rho); }
 /// ROP-DEM: total stress from a measured solidlike part at order parameter ρ.
-template <int = 0>
-inline Eigen::Matrix3d rop_dem_from_solid(const Eigen::Matrix3d& solid, double rho) { return total_from_solid(solid, rho); }
+template <int Lazy = 0>
+inline lazy::mat3<Lazy> rop_dem_from_solid(const lazy::mat3<Lazy>& solid, double rho) { return total_from_solid(solid, rho); }
 
 }  // namespace rheodem::closure::rop
