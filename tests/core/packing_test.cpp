@@ -2,6 +2,10 @@
 // bound, and the result is reproducible from the seed.
 #include <doctest/doctest.h>
 
+#include <cstring>
+#include <utility>
+
+#include "rheodem/boundary/lees_edwards.hpp"
 #include "rheodem/boundary/periodic_box.hpp"
 #include "rheodem/core/packing.hpp"
 
@@ -29,6 +33,62 @@ TEST_CASE("packings reach ν within 1e-3 with max δ/d under the bound, reproduc
   packing_params p;
   p.solid_fraction = 0.7;
   CHECK_THROWS_AS(make_packing(box, p), domain_error);
+}
+
+TEST_CASE("a Lees-Edwards box at rest packs the periodic box's particles bit for bit") {
+  // The homogeneous shear scene packs in its own boundary type at rest (one neighbour list per TU,
+  // not two): at zero strain the sliding images are the periodic ones, the list holds the same
+  // pairs in the same order, and the relaxation takes the same steps. Checked on the smallest
+  // boxes the scene accepts and on polydisperse, dense and jammed packings.
+  // (A box shorter than 2 (d_max + d/4) packs with a thinner skin: the next test.)
+  int compared = 0;
+  const std::pair<double, double> boxes[] = {{2.6, 0.0}, {3.0, 0.2}, {4.5, 0.0}, {4.5, 0.2}, {6.0, 0.0}, {6.0, 0.2}};
+  for (const auto& box : boxes)
+    for (double nu : {0.45, 0.62, 0.64}) {
+      const double L = box.first, pd = box.second;
+      CAPTURE(L);
+      CAPTURE(nu);
+      CAPTURE(pd);
+      packing_params p;
+      p.solid_fraction = nu;
+      p.polydispersity = pd;
+      p.seed = 5;
+      packing_report rp, rl;
+      const auto a = make_packing(boundary::periodic_box({0, 0, 0}, {L, L, L}), p, &rp);
+      const auto b = make_packing(boundary::lees_edwards({0, 0, 0}, {L, L, L}, 0.0), p, &rl);
+      REQUIRE(a.size() == b.size());
+      CHECK(rp.iterations == rl.iterations);
+      CHECK(rp.max_overlap == rl.max_overlap);
+      bool same = true;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        same = same && a.id[i] == b.id[i] && a.radius[i] == b.radius[i] &&
+               std::memcmp(&a.position[i], &b.position[i], sizeof(vec3)) == 0;
+      CHECK(same);
+      ++compared;
+    }
+  CHECK(compared == 18);
+}
+
+TEST_CASE("a Lees-Edwards box shorter than two packing cutoffs packs with a thinner skin") {
+  // The shear scene accepts a box of 2 (d + skin): with a thin skin, shorter than the 2.5 d that
+  // the packing's own skin (d/4) needs along the sliding rows. It packs all the same, with a skin
+  // that fits: the same packing as the periodic box up to the order of its force sums (the
+  // rebuilds fall on other steps). In boxes this small neither relaxes below the 1e-3 bound
+  // (a few 1e-2 left over: measured alike for both boxes).
+  for (double L : {2.1, 2.3}) {
+    CAPTURE(L);
+    packing_params p;
+    p.solid_fraction = 0.6;
+    packing_report rl, rp;
+    const auto a = make_packing(boundary::lees_edwards({0, 0, 0}, {L, L, L}, 0.0), p, &rl);
+    make_packing(boundary::periodic_box({0, 0, 0}, {L, L, L}), p, &rp);
+    CHECK(a.size() == rp.n);
+    CHECK(rl.solid_fraction == rp.solid_fraction);
+    CHECK(rl.max_overlap == doctest::Approx(rp.max_overlap).epsilon(1e-6));
+  }
+  packing_params p;
+  p.solid_fraction = 0.2;
+  CHECK_THROWS_AS(make_packing(boundary::lees_edwards({0, 0, 0}, {1.9, 8, 8}, 0.0), p), domain_error);
 }
 
 TEST_CASE("polydisperse packings keep the solid fraction") {

@@ -107,6 +107,15 @@ particles make_packing(const Box& box, const packing_params& in, packing_report*
   std::vector<double> target_radius(n);
   for (std::size_t i = 0; i < n; ++i) target_radius[i] = s.parts.radius[i] / g0;
   s.nlist.skin = 0.25 * in.diameter;
+  if constexpr (Box::tilted_images) {
+    // Sliding (Lees–Edwards) images need a box at least two list cutoffs long along x
+    // (neighbor/verlet_list.hpp); a box that short (a scene with a thin skin) packs with a thinner
+    // skin. Boxes of 2 (d_max + d/4) and more keep d/4, and pack as the periodic box does.
+    const double d_max = *std::max_element(diam.begin(), diam.end());
+    const double room = 0.5 * L.x - d_max;
+    if (!(room > 0)) throw domain_error("packing box length along x (sliding images)", L.x, "> 2 d_max");
+    s.nlist.skin = std::min(s.nlist.skin, 0.9 * room);
+  }
   s.rebuild();
 
   auto set_radii = [&](double g) {
@@ -137,6 +146,13 @@ particles make_packing(const Box& box, const packing_params& in, packing_report*
         }
       }
   };
+  // The rebuild re-sorts particles: carry the fictitious velocities along (by id).
+  std::vector<vec3> by_id(n);
+  auto rebuild = [&]() {
+    for (std::size_t i = 0; i < n; ++i) by_id[s.parts.id[i]] = v[i];
+    s.rebuild();
+    for (std::size_t i = 0; i < n; ++i) v[i] = by_id[s.parts.id[i]];
+  };
   auto relax_step = [&]() {
     s.template compute_forces<false>();
     double P = 0, fn2 = 0, vn2 = 0;
@@ -160,13 +176,7 @@ particles make_packing(const Box& box, const packing_params& in, packing_report*
       s.parts.position[i] += h * v[i];
       clamp_into_box(i);
     }
-    if (s.nlist.needs_rebuild(s.parts, s.box, 0.0)) {
-      // the rebuild re-sorts particles: carry the fictitious velocities along (by id)
-      std::vector<vec3> by_id(n);
-      for (std::size_t i = 0; i < n; ++i) by_id[s.parts.id[i]] = v[i];
-      s.rebuild();
-      for (std::size_t i = 0; i < n; ++i) v[i] = by_id[s.parts.id[i]];
-    }
+    if (s.nlist.needs_rebuild(s.parts, s.box, 0.0)) rebuild();
   };
   int it = 0;
   double g_built = g0;
@@ -174,10 +184,7 @@ particles make_packing(const Box& box, const packing_params& in, packing_report*
     const double g = g0 * std::pow(1.0 / g0, double(it + 1) / in.growth_iterations);
     set_radii(g);
     if ((g - g_built) * in.diameter > 0.2 * s.nlist.skin) {  // radius growth eats the skin too
-      std::vector<vec3> by_id(n);
-      for (std::size_t i = 0; i < n; ++i) by_id[s.parts.id[i]] = v[i];
-      s.rebuild();
-      for (std::size_t i = 0; i < n; ++i) v[i] = by_id[s.parts.id[i]];
+      rebuild();
       g_built = g;
     }
     relax_step();

@@ -189,19 +189,19 @@ public:
   /// or build() with the same box).
   template <class Boundary, class F>
   void for_each_neighbour(const particles& p, const Boundary& b, std::size_t i, F&& f) const {
-    if (reciprocal_)
-      neighbours<true>(p, b, i, f);
-    else
-      neighbours<false>(p, b, i, f);
+    neighbours(p, b, i, f);
   }
 
 private:
-  /// for_each_neighbour; Reciprocal: the minimum image by the reciprocal 1/L (see bin()).
-  template <bool Reciprocal, class Boundary, class F>
+  /// for_each_neighbour. The choice of r·(1/L) or r/L (see bin()) is a run-time flag, not a
+  /// second instantiation of the search: it is taken the same way for every candidate, and the
+  /// search is compiled once per boundary instead of twice in every TU that builds a list.
+  template <class Boundary, class F>
   void neighbours(const particles& p, const Boundary& b, std::size_t i, F& f) const {
     const vec3 L = b.length();
     // r_a / L_a, or r_a · (1/L_a) where that gives the same image
-    const auto quotient = [&](double r, int a) { return Reciprocal ? r * inv_length_[a] : r / L[a]; };
+    const bool reciprocal = reciprocal_;
+    const auto quotient = [&](double r, int a) { return reciprocal ? r * inv_length_[a] : r / L[a]; };
     const vec3 xi = p.position[i];
     const double ai = p.radius[i];
     const int ci[3] = {grid.index_along(0, xi.x), grid.index_along(1, xi.y), grid.index_along(2, xi.z)};

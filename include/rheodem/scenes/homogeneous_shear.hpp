@@ -77,7 +77,10 @@ void setup_homogeneous_shear(Sys& s, const homogeneous_shear_params& p, packing_
   packing_params pp;
   pp.solid_fraction = p.nu;
   pp.seed = p.seed;
-  s.parts = make_packing(boundary::periodic_box({0, 0, 0}, {L, L, L}), pp, report);
+  // Packed in a Lees–Edwards box at rest, whose images are then the periodic box's: the same
+  // particles bit for bit (tests/core/packing_test.cpp), and a TU compiles one neighbour list, the
+  // scene's, instead of a second one for the packing (docs/performance.md, Compile time).
+  s.parts = make_packing(boundary::lees_edwards({0, 0, 0}, {L, L, L}, 0.0), pp, report);
   s.contact = homogeneous_shear_contact<typename Sys::law_type>(p);
   s.nlist.skin = p.skin;
   s.dt = s.collision_time() / p.dt_fraction;
