@@ -3,6 +3,7 @@
 //                 --seed N [--warmup W] [--json] [--threads N] [--closed] [--kstar K]
 //                 [--lammps-data FILE] [--series-interval DT]
 //                 [--vtk FILE.vtk|FILE.vtp [--vtk-every STEPS]] [--contacts FILE.vtp]
+//                 [--rank-grid DXxDYxDZ]
 // Prints wall_shear_stress, wall_normal_stress, stress_ratio, bed_height (each with _err),
 // profiles {y, nu, vx, order_parameter}, series {t, wall_shear_stress, wall_normal_stress} (block
 // means every DT from the start of the shear, warm-up included: Fig. 3.3), n_particles, steps,
@@ -19,11 +20,13 @@
 // this program parses the flags and adds its observers: progress, checkpoints and files.
 //
 // MPI (built with -DRHEODEM_MPI=ON): `mpirun -np N couette_slice ...` runs the same scene over N
-// ranks in a grid of sub-domains across x and y (parallel/grid_domain.hpp; the walls act on every rank's particles and
+// ranks in a grid of sub-domains across x and y (parallel/grid_domain.hpp; --rank-grid DXxDYxDZ gives the
+// grid, its 0 entries chosen with z kept whole; the walls act on every rank's particles and
 // their forces are summed over the ranks) and prints the same report, with "ranks": N, from rank
 // 0. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. Rank 0
 // writes the per-particle files (--vtk, --contacts, --lammps-data) from a copy of the whole system
 // gathered by particle id: the files one process writes for the same state.
+#include <array>
 #include <cstdint>
 #include <fstream>
 #include <iostream>
@@ -102,7 +105,7 @@ void write_outputs(Run& st, const outputs& out) {
 template <class System>
 void run(const scenes::couette_slice_params& p, const scenes::couette_run_plan& plan, const std::string& checkpoint_file,
          std::uint64_t checkpoint_every, const std::string& resume_file, const std::string& lammps_data, bool json,
-         const outputs& out) {
+         const outputs& out, const std::array<int, 3>& rank_grid) {
   using run_t = scenes::couette_run<System>;
   std::optional<run_t> r;
   if (resume_file.empty()) {
@@ -113,11 +116,11 @@ void run(const scenes::couette_slice_params& p, const scenes::couette_run_plan& 
         if (!os) throw io_error("--lammps-data: cannot open " + lammps_data);
         io::write_lammps_data(os, whole.parts, whole.box, "rheodem couette_slice, settled, walls at rest");
       });
-    });
+    }, examples_mpi::make_domain(rank_grid));
   } else {
     r.emplace(p, plan, resume_file, [](const char* name, double saved, double given) {
       cli::require_resumed_flag(cli::flag_of(name).c_str(), saved, given);
-    });
+    }, examples_mpi::make_domain(rank_grid));
   }
   std::optional<io::vtp_series> frames;
   if (out.vtk_every > 0) frames.emplace(out.vtk_file, io::vtp_options{r->sampler.t_star});
@@ -154,6 +157,7 @@ int main(int argc, char** argv) {
                    "         [--closed] [--lammps-data FILE] [--series-interval DT > 0]\n"
                    "         [--checkpoint FILE [--checkpoint-every STEPS]] [--resume FILE]\n"
                    "         [--vtk FILE.vtk|FILE.vtp [--vtk-every STEPS >= 1]] [--contacts FILE.vtp]\n"
+                   "         [--rank-grid DXxDYxDZ, MPI builds]\n"
                    "Walled Couette slice under gravity (thesis section 3.2, Fig. 3.2), gravity scaling d = m = g = 1.\n"
                    "  --nu0        initial solid fraction of the L x L x L fill (default 0.64)\n"
                    "  --mu         particle friction (0.19)     --mu-wall  wall and floor friction (1.0)\n"
@@ -177,12 +181,14 @@ int main(int argc, char** argv) {
                    "  --threads    OpenMP threads (1)  --json  one JSON object on stdout\n"
                    "  --checkpoint FILE --checkpoint-every STEPS  save the run every STEPS shear steps and at the end\n"
                    "  --resume FILE  continue the run given by the other flags from a checkpoint (give --warmup\n"
-                   "               explicitly: its default T/4 depends on --time)");
+                   "               explicitly: its default T/4 depends on --time)\n"
+                   "  --rank-grid DXxDYxDZ  under mpirun (MPI builds): the grid of sub-domains; 0 entries are\n"
+                   "               chosen, with z kept whole (default 0x0x0: across x and y)");
   args.flag("--nu0").flag("--mu").flag("--mu-wall").flag("--e").flag("--shear-rate").flag("--vz").flag("--box")
       .flag("--time").flag("--warmup").flag("--seed").flag("--kn").flag("--dt-fraction").flag("--threads")
       .flag("--checkpoint").flag("--checkpoint-every").flag("--resume").flag("--kstar")
       .flag("--lammps-data").flag("--series-interval").flag("--vtk").flag("--vtk-every").flag("--contacts")
-      .option("--json").option("--closed");
+      .flag("--rank-grid").option("--json").option("--closed");
   args.parse();
   scenes::couette_slice_params p;
   p.nu0 = args.get_double("--nu0", 0.64, 0.0, 0.66, true, true);
@@ -225,10 +231,16 @@ int main(int argc, char** argv) {
   if (args.has("--contacts") && (out.contacts_file.size() <= 4 || !out.contacts_file.ends_with(".vtp")))
     args.fail("--contacts = '" + out.contacts_file + "': must be a FILE.vtp");
 
+  const std::array<int, 3> rank_grid = examples_mpi::rank_grid_flag(args);
+
   try {
     const bool json = args.has("--json");
-    if (p.closed) run<scenes::closed_gap_system_on<domain_t>>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, json, out);
-    else run<scenes::couette_system_on<domain_t>>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, json, out);
+    if (p.closed)
+      run<scenes::closed_gap_system_on<domain_t>>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data,
+                                                  json, out, rank_grid);
+    else
+      run<scenes::couette_system_on<domain_t>>(p, plan, checkpoint_file, checkpoint_every, resume_file, lammps_data, json,
+                                               out, rank_grid);
   } catch (const rheodem::error& e) {
     if (world_ranks() == 1) {
       std::cerr << "error: " << e.what() << '\n';

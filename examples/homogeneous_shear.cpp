@@ -260,14 +260,7 @@ int main(int argc, char** argv) {
     if (o.run.protocol.pressure > 0) args.fail("--oscillate and --pressure: choose one protocol");
     o.run.protocol.amplitude = a, o.run.protocol.omega = w;
   }
-  if (args.has("--rank-grid")) {
-    if (!examples_mpi::mpi_build) args.fail("--rank-grid needs a build with -DRHEODEM_MPI=ON");
-    const std::string g = args.get_string("--rank-grid", "");
-    auto& d = o.rank_grid;
-    char tail = 0;
-    if (std::sscanf(g.c_str(), "%dx%dx%d%c", &d[0], &d[1], &d[2], &tail) != 3 || d[0] < 0 || d[1] < 0 || d[2] < 0)
-      args.fail("--rank-grid = '" + g + "': must be DXxDYxDZ with entries >= 0 (0: chosen), e.g. 1x2x0");
-  }
+  o.rank_grid = examples_mpi::rank_grid_flag(args);
   // Default one thread: the force loop scales, but on a shared or small machine OpenMP barriers in
   // the per-step particle loops can cost far more than they save (measured: 80x slower with 2
   // threads on a loaded 2-core machine at N = 393). Ask for threads explicitly.

@@ -6,7 +6,9 @@
 #pragma once
 
 #include <array>
+#include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "rheodem/core/domain.hpp"
 #ifdef RHEODEM_MPI
@@ -51,6 +53,21 @@ inline domain_t make_domain(const std::array<int, 3>&) { return {}; }
 constexpr bool mpi_build = false;
 [[noreturn]] inline void abort_all() { std::exit(1); }
 #endif
+
+/// --rank-grid DXxDYxDZ: the grid of sub-domains the ranks form (0 entries: chosen for the fewest
+/// ghosts). Refused in a build without MPI and when malformed; a grid that does not fit the rank
+/// count is refused by the domain, with the reason.
+template <class Args>
+std::array<int, 3> rank_grid_flag(Args& args) {
+  std::array<int, 3> d{0, 0, 0};
+  if (!args.has("--rank-grid")) return d;
+  if (!mpi_build) args.fail("--rank-grid needs a build with -DRHEODEM_MPI=ON");
+  const std::string g = args.get_string("--rank-grid", "");
+  char tail = 0;
+  if (std::sscanf(g.c_str(), "%dx%dx%d%c", &d[0], &d[1], &d[2], &tail) != 3 || d[0] < 0 || d[1] < 0 || d[2] < 0)
+    args.fail("--rank-grid = '" + g + "': must be DXxDYxDZ with entries >= 0 (0: chosen), e.g. 1x2x0");
+  return d;
+}
 
 /// For the programs with nothing to decompose (two particles, the closures): under mpirun rank 0
 /// runs and prints, the other ranks stop at once. True on the rank that runs (always without MPI).

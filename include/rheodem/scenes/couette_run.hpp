@@ -23,6 +23,7 @@
 #include <ostream>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "rheodem/core/error.hpp"
@@ -103,12 +104,15 @@ public:
 
   /// A fresh run: pack, settle (or compress the closed gap), call on_settled(sim) — e.g. to write
   /// the settled bed — and start the walls. log: progress lines of the set-up (nullptr: silent).
+  /// domain: the ranks (and the grid they form) of a distributed System; free grid entries are
+  /// chosen with z kept whole (lay_out below).
   template <class OnSettled = null_observer>
   couette_run(const couette_slice_params& p, const couette_run_plan& plan, std::ostream* log = nullptr,
-              OnSettled&& on_settled = {})
+              OnSettled&& on_settled = {}, typename System::domain_type domain = {})
       : params_(p), plan_(plan) {
     p.validate();
     plan.validate();
+    sim.domain = std::move(domain);
     lay_out();
     packing_report pr;
     geometry = setup_couette_slice(sim, p, &pr);
@@ -132,10 +136,11 @@ public:
   /// every parameter the arguments must repeat (require_same_parameters throws on a difference).
   template <class Check = require_same_parameters>
   couette_run(const couette_slice_params& p, const couette_run_plan& plan, const std::string& checkpoint_file,
-              Check&& check = {})
+              Check&& check = {}, typename System::domain_type domain = {})
       : params_(p), plan_(plan) {
     p.validate();
     plan.validate();
+    sim.domain = std::move(domain);
     lay_out();
     io::checkpoint_extras x;
     io::load_checkpoint(checkpoint_file, sim, x);
@@ -259,9 +264,9 @@ private:
   couette_slice_params params_;
   couette_run_plan plan_;
 
-  /// Over MPI ranks the bed is cut across x and y, never along z: the ranks above the bed would
-  /// own nothing. Slabs (slab_domain) go along x, the periodic direction: every rank then holds an
-  /// equal share of the bed and meets both side walls.
+  /// Over MPI ranks the bed is cut across x and y, not along z unless the grid given asks for it:
+  /// the ranks above the bed would own nothing. Slabs (slab_domain) go along x, the periodic
+  /// direction: every rank then holds an equal share of the bed and meets both side walls.
   void lay_out() {
     if constexpr (distributed) {
       if constexpr (requires { sim.domain.axis(); })
