@@ -110,7 +110,8 @@ particles make_packing(const Box& box, const packing_params& in, packing_report*
   if constexpr (Box::tilted_images) {
     // Sliding (Lees–Edwards) images need a box at least two list cutoffs long along x
     // (neighbor/verlet_list.hpp); a box that short (a scene with a thin skin) packs with a thinner
-    // skin. Boxes of 2 (d_max + d/4) and more keep d/4, and pack as the periodic box does.
+    // skin, 90 % of the room. A box of 2 (d_max + 0.28 d) and more keeps d/4 and packs as the
+    // periodic box does.
     const double d_max = *std::max_element(diam.begin(), diam.end());
     const double room = 0.5 * L.x - d_max;
     if (!(room > 0)) throw domain_error("packing box length along x (sliding images)", L.x, "> 2 d_max");
