@@ -433,13 +433,8 @@ private:
   }
 
   void sort_spatially() {
-    // Counting sort by cell: neighbours end up close in memory.
-    nlist.bin(parts, box);
-    const auto& g = nlist.grid;
-    std::vector<std::uint32_t> order(g.items.begin(), g.items.end());
-    bool identity = true;
-    for (std::size_t k = 0; k < order.size() && identity; ++k) identity = order[k] == k;
-    if (identity) return;
+    std::vector<std::uint32_t> order;
+    if (!nlist.spatial_order(parts, box, order)) return;
     parts.permute(order);
     integrator.permute(order);
     if constexpr (n_walls > 0) integrate::detail::permute_array(wall_records, order);

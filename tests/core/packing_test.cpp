@@ -7,7 +7,10 @@
 
 #include "rheodem/boundary/lees_edwards.hpp"
 #include "rheodem/boundary/periodic_box.hpp"
+#include "rheodem/contact/force_loop.hpp"
 #include "rheodem/core/packing.hpp"
+#include "rheodem/core/parallel.hpp"
+#include "rheodem/simulation.hpp"
 
 using namespace rheodem;
 
@@ -115,4 +118,57 @@ TEST_CASE("packings in boxes with non-periodic faces stay inside and relax") {
       CHECK(parts.position[i][a] >= box.lo[a] + parts.radius[i] - 1e-12);
       CHECK(parts.position[i][a] <= box.hi[a] - parts.radius[i] + 1e-12);
     }
+}
+
+TEST_CASE("the packing's overlap forces are the engine's scalar loop's, bit for bit") {
+  // The packing relaxes with a loop of its own (core/packing.hpp), not a simulation: it must give
+  // the forces the engine's frictionless linear law gives through the scalar force loop, bit for
+  // bit, so that packings are what they were. Overlaps made by growing a packing's radii 6 %.
+  packing_params pp;
+  pp.solid_fraction = 0.6;
+  pp.polydispersity = 0.2;
+  simulation<contact::scalar_path<contact::linear_frictionless>, boundary::lees_edwards> sim;
+  sim.box = boundary::lees_edwards({0, 0, 0}, {6, 6, 6}, 0.0);
+  sim.parts = make_packing(sim.box, pp);
+  for (auto& a : sim.parts.radius) a *= 1.06;
+  sim.contact.kn = 1.0;
+  sim.nlist.skin = 0.25;
+  sim.rebuild();
+  sim.compute_forces<false>();
+  REQUIRE(sim.max_overlap > 0.03);  // the contacts are real
+  particles p = sim.parts;
+  std::vector<vec3> pair_force;
+  std::vector<unsigned char> touching;
+  const double mo = detail::packing_overlap_forces(p, sim.nlist, sim.box, sim.contact, pair_force, touching);
+  CHECK(mo == sim.max_overlap);
+  bool same = true;
+  for (std::size_t i = 0; i < p.size(); ++i) same = same && std::memcmp(&p.force[i], &sim.parts.force[i], sizeof(vec3)) == 0;
+  CHECK(same);
+}
+
+TEST_CASE("a packing is the same for every thread count") {
+  // The pair forces are computed in parallel (above 2048 particles), each into its own slot, and
+  // summed serially in list order: the particles are bit for bit those of one thread. (Before,
+  // the engine's per-thread force buffers summed in another order, and the relaxation, chaotic
+  // near jamming, turned that round-off into another packing.)
+  packing_params pp;
+  pp.solid_fraction = 0.62;
+  pp.growth_iterations = 1000;  // the test needs the forces' bits, not a relaxed packing
+  pp.max_relax_iterations = 200;
+  const boundary::lees_edwards box({0, 0, 0}, {16, 16, 16}, 0.0);
+  const int threads = parallel::max_threads();
+  parallel::set_threads(1);
+  packing_report r1, r2;
+  const auto a = make_packing(box, pp, &r1);
+  parallel::set_threads(2);
+  const auto b = make_packing(box, pp, &r2);
+  parallel::set_threads(threads);
+  REQUIRE(r1.n > 2048);
+  CHECK(r1.iterations == r2.iterations);
+  CHECK(r1.max_overlap == r2.max_overlap);
+  REQUIRE(a.size() == b.size());
+  bool same = true;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    same = same && a.id[i] == b.id[i] && std::memcmp(&a.position[i], &b.position[i], sizeof(vec3)) == 0;
+  CHECK(same);
 }

@@ -104,13 +104,7 @@ double pair_forces_run(const Commit commit, particles& p, const neighbor::verlet
   if (nt > 1) scratch.size_for(nt, n);
   double max_ov = 0;
 
-  // The image shifts of this step, looked up by image code (no int→double conversions per pair).
-  constexpr int side = loop_detail::image_side, range = loop_detail::image_range;
-  std::array<vec3, side * side * side> shift;
-  for (int c = 0; c < side * side * side; ++c)
-    shift[c] = box.image_shift(pair_image{static_cast<std::int8_t>(c % side - range),
-                                          static_cast<std::int8_t>(c / side % side - range),
-                                          static_cast<std::int8_t>(c / (side * side) - range)});
+  const auto shift = loop_detail::image_shifts(box);
   const vec3* const x = p.position.data();
   const vec3* const v = p.velocity.data();
   [[maybe_unused]] const vec3* const w = p.omega.data();
@@ -134,7 +128,6 @@ double pair_forces_run(const Commit commit, particles& p, const neighbor::verlet
         const listed_pair pair = branch(xi, ai, x, radius, shift.data(), image, j, k);
         const vec3& r = pair.r;
         const double rsum = pair.rsum;
-        const double r2 = norm2(r);
         bool active;
         if constexpr (keep_records) active = loop_detail::interacting<Law>(pair, records[k], prm, ai, radius[j]);
         else active = pair.touching();
@@ -146,17 +139,8 @@ double pair_forces_run(const Commit commit, particles& p, const neighbor::verlet
           if (smp_out) smp_out[k] = {};
           continue;
         }
-        const double rl = std::sqrt(r2), inv_r = 1.0 / rl;
-        geometry g;
-        g.n = inv_r * r;
-        g.delta = rsum - rl;
-        g.d = rsum;
-        g.ai = ai;
-        g.aj = radius[j];
-        const double mj = mass[j];
-        g.meff = mi * mj / (mi + mj);
         const vec3 vij = vi - v[j] + flow.relative_velocity(r);
-        g.vn = dot(vij, g.n);
+        geometry g = loop_detail::normal_geometry(pair, ai, radius[j], mi, mass[j], vij);
         if constexpr (tangential) {
           g.vt = vij - g.vn * g.n - cross(ai * wi + radius[j] * w[j], g.n);
           if constexpr (SeparateStep)

@@ -40,16 +40,13 @@ public:
   template <std::integral I>
     requires(!std::is_same_v<I, bool> && !std::is_same_v<I, char>)
   message_builder& operator<<(I v) {
-    if constexpr (std::is_signed_v<I>) s_ += std::to_string(static_cast<long long>(v));
-    else s_ += std::to_string(static_cast<unsigned long long>(v));
-    return *this;
+    // (one formatter per signedness, not one per integer type: every user TU compiles them)
+    if constexpr (std::is_signed_v<I>) return append_integer(static_cast<long long>(v));
+    else return append_integer(static_cast<unsigned long long>(v));
   }
   template <std::floating_point F>
   message_builder& operator<<(F v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*g", precision_, static_cast<double>(v));
-    s_ += buf;
-    return *this;
+    return format_real(static_cast<double>(v));
   }
   message_builder& operator<<(hex_value h) {
     char buf[32];
@@ -60,6 +57,20 @@ public:
   const std::string& str() const noexcept { return s_; }
 
 private:
+  message_builder& append_integer(long long v) {
+    s_ += std::to_string(v);
+    return *this;
+  }
+  message_builder& append_integer(unsigned long long v) {
+    s_ += std::to_string(v);
+    return *this;
+  }
+  message_builder& format_real(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", precision_, v);
+    s_ += buf;
+    return *this;
+  }
   std::string s_;
   int precision_ = 6;
 };

@@ -242,19 +242,11 @@ public:
       }
       const vec3 v = p.velocity[i] - u, w = p.omega[i] - wm;
       const double m = p.mass[i], I = 1.0 / p.inv_inertia[i];
-      mat3 k;
-      add_outer(k, m * v, v);
       const double f = cnt_[i] > 0 ? static_cast<double>(end_[i]) / cnt_[i] : 0.0;
       frac_[i] = f;
       const double fs = opt_.kinetic == kinetic_split::enduring_fraction ? f : 0.0;
-      for (region_state* r : {&out.box, &out.slab[s]}) {
-        if (one_slab && r != &out.box) break;
-        r->stress.kinetic += k;
-        r->stress.kinetic_solid += fs * k;
-        r->stress.kinetic_fluid += (1.0 - fs) * k;
-        r->kinetic_sum += m * norm2(v);
-        r->rotational_sum += I * norm2(w);
-      }
+      add_kinetic(out.box, m, I, v, w, fs);
+      if (!one_slab) add_kinetic(out.slab[s], m, I, v, w, fs);
     }
 
     if constexpr (distributed) {
@@ -286,7 +278,20 @@ private:
     }
   }
 
-  static void add_contact(region_state& r, const mat3& w, double share, double enduring) noexcept {
+  // The per-contact and per-particle sums, called rather than inlined at each of their call sites
+  // (box and slabs): the same sums, in the same order, in a fraction of the code every user TU
+  // compiles (docs/performance.md, Compile time).
+  [[gnu::noinline]] static void add_kinetic(region_state& r, double m, double I, const vec3& v, const vec3& w,
+                                            double solid_share) noexcept {
+    mat3 k;
+    add_outer(k, m * v, v);
+    r.stress.kinetic += k;
+    r.stress.kinetic_solid += solid_share * k;
+    r.stress.kinetic_fluid += (1.0 - solid_share) * k;
+    r.kinetic_sum += m * norm2(v);
+    r.rotational_sum += I * norm2(w);
+  }
+  [[gnu::noinline]] static void add_contact(region_state& r, const mat3& w, double share, double enduring) noexcept {
     r.contacts += share;
     r.enduring += share * enduring;
     r.stress.contact += share * w;

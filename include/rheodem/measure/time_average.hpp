@@ -60,7 +60,7 @@ public:
     for (part p : all_parts) {
       const mat3 t = select(b.stress, p);
       for (std::size_t k = 0; k < 6; ++k)
-        tensor_[static_cast<std::size_t>(p)][k].push_back(t(component_index[k][0], component_index[k][1]));
+        append(tensor_[static_cast<std::size_t>(p)][k], t(component_index[k][0], component_index[k][1]));
     }
     const mat3 tot = b.stress.total();
     push(quantity::pressure, measure::pressure(tot));
@@ -145,7 +145,9 @@ private:
     for (std::size_t q = 0; q < n_scalars; ++q) f("scalar." + std::to_string(q), self.scalar_[q]);
     f(std::string("profile"), self.profile_);
   }
-  void push(quantity q, double v) { scalar_[static_cast<std::size_t>(q)].push_back(v); }
+  void push(quantity q, double v) { append(scalar_[static_cast<std::size_t>(q)], v); }
+  // One out-of-line push_back for the 38 series rather than 38 inlined copies (compile time).
+  [[gnu::noinline]] static void append(std::vector<double>& series, double v) { series.push_back(v); }
   std::array<std::array<std::vector<double>, 6>, 5> tensor_;
   std::array<std::vector<double>, n_scalars> scalar_;
   std::vector<region_state> profile_;

@@ -52,6 +52,18 @@ public:
 
   double cutoff_max(const particles& p) const { return 2 * p.max_radius() + reach + skin; }
 
+  /// The spatial sort (neighbours close in memory): bins the wrapped particles and writes into
+  /// `order` the particle indices cell by cell (a counting sort by cell). Returns false where that
+  /// order is the present one (nothing to permute).
+  template <class Boundary>
+  bool spatial_order(const particles& p, const Boundary& b, std::vector<std::uint32_t>& order) {
+    bin(p, b);
+    order.assign(grid.items.begin(), grid.items.end());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      if (order[k] != k) return true;
+    return false;
+  }
+
   /// Lay out the grid and bin the (already wrapped) particles; also used for spatial sorting.
   template <class Boundary>
   void bin(const particles& p, const Boundary& b) {

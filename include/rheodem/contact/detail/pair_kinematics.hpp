@@ -4,6 +4,8 @@
 // over the step.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "rheodem/boundary/image.hpp"
@@ -20,6 +22,17 @@ inline int image_code(pair_image s) noexcept {
   return (s.sx + image_range) + image_side * ((s.sy + image_range) + image_side * (s.sz + image_range));
 }
 
+/// The image shifts of a step, looked up by image code (no int→double conversions per pair).
+template <class Boundary>
+std::array<vec3, image_side * image_side * image_side> image_shifts(const Boundary& box) {
+  std::array<vec3, image_side * image_side * image_side> shift;
+  for (int c = 0; c < image_side * image_side * image_side; ++c)
+    shift[c] = box.image_shift(pair_image{static_cast<std::int8_t>(c % image_side - image_range),
+                                          static_cast<std::int8_t>(c / image_side % image_side - image_range),
+                                          static_cast<std::int8_t>(c / (image_side * image_side) - image_range)});
+  return shift;
+}
+
 /// A listed pair as the force loop sees it: the branch vector r_ij = x_i − (x_j + image shift)
 /// and the contact distance a_i + a_j. One definition for the scalar body and the batched loop's
 /// pass A, so the two cannot drift apart.
@@ -32,6 +45,23 @@ struct listed_pair {
                                                  const vec3* shift, const pair_image* image, std::uint32_t j,
                                                  std::uint32_t k) noexcept {
   return {xi - (x[j] + shift[image_code(image[k])]), ai + radius[j]};
+}
+
+/// The normal geometry of an overlapping listed pair: n, δ, d, the radii, m_eff and v_n from the
+/// relative velocity v_ij (streaming included), as the scalar paths build it (the force loop's
+/// scalar body, the packing's relaxation): one definition, so that their bits cannot drift apart.
+[[gnu::always_inline]] inline geometry normal_geometry(const listed_pair& pair, double ai, double aj, double mi,
+                                                       double mj, const vec3& vij) noexcept {
+  const double rl = std::sqrt(norm2(pair.r)), inv_r = 1.0 / rl;
+  geometry g;
+  g.n = inv_r * pair.r;
+  g.delta = pair.rsum - rl;
+  g.d = pair.rsum;
+  g.ai = ai;
+  g.aj = aj;
+  g.meff = mi * mj / (mi + mj);
+  g.vn = dot(vij, g.n);
+  return g;
 }
 
 /// Whether a listed pair interacts (contact/touching.hpp: overlapping, or held by its record
