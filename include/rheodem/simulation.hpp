@@ -362,7 +362,7 @@ public:
   /// Quantities are scanned in causal order (position, velocity, angular velocity, force, torque):
   /// a NaN spreads from a particle's position to its neighbours' forces and velocities within a
   /// step, so the first non-finite quantity in this order names the origin.
-  void check_finite() const {
+  [[gnu::cold]] void check_finite() const {  // (cold: a scan every guard_every steps, compiled for size)
     const auto bad = [](const vec3& v) { return !(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)); };
     const std::pair<const char*, const std::vector<vec3>*> fields[] = {
         {"position", &parts.position}, {"velocity", &parts.velocity}, {"angular velocity", &parts.omega},
@@ -382,7 +382,7 @@ public:
   }
 
 private:
-  void validate() const {
+  [[gnu::cold]] void validate() const {  // (cold: once per initialize(), compiled for size)
     contact.validate("contact");  // a law's validate(who) need not default `who`
     for (const auto& w : walls) w.validate();
     detail::require_positive("dt", dt);

@@ -978,6 +978,15 @@ TEST_CASE("slab domain: the Couette run's measurements and checkpoints over rank
   couette_run_mpi resumed(p, plan, halfway);
   resumed.advance();
   check_same(resumed.sampler.results(), r1);
+  // Slabs given along y (across the gap) are kept, not turned to x as the default z slabs are
+  // (on up to 2 ranks: a 5 d gap cut in more is thinner than the ghost cutoff).
+  if (world_size() <= 2) {
+    couette_run_mpi across(p, plan, settled, scenes::require_same_parameters{}, parallel::slab_domain(MPI_COMM_WORLD, 1));
+    CHECK(across.sim.domain.axis() == 1);
+    across.advance();
+    CHECK(across.sim.domain.dims() == std::array<int, 3>{1, world_size(), 1});
+    check_same(across.sampler.results(), r1);
+  }
   many.sim.domain.barrier();
   std::remove(settled.c_str());
   if (world_rank() == 0) std::remove(halfway.c_str());

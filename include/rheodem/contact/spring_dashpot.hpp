@@ -138,7 +138,7 @@ struct spring_dashpot_params {
   }
 
   /// Throws domain_error naming `who` (e.g. "wall 2") and the parameter.
-  void validate(const char* who = "contact") const {
+  [[gnu::cold]] void validate(const char* who = "contact") const {  // (cold: run once, compiled for size)
     const std::string w = std::string(who) + " ";
     detail::require_positive(w + "kn", kn);
     detail::require_non_negative(w + "kt", kt);

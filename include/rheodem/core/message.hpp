@@ -23,16 +23,19 @@ struct hex_value {
 };
 inline hex_value hex(std::uint64_t v) noexcept { return {v}; }
 
+// Its appenders are cold and out of line: a message is built where something has failed, and
+// each `os << a << b` chain then compiles to calls, not to inlined string growth (≈ 5 % of the
+// instructions g++ spends on a TU that runs a scene: docs/performance.md, Compile time).
 class message_builder {
 public:
   void precision(int p) noexcept { precision_ = p; }
-  message_builder& operator<<(std::string_view s) {
+  [[gnu::cold, gnu::noinline]] message_builder& operator<<(std::string_view s) {
     s_ += s;
     return *this;
   }
   message_builder& operator<<(const char* s) { return *this << std::string_view(s); }
   message_builder& operator<<(const std::string& s) { return *this << std::string_view(s); }
-  message_builder& operator<<(char c) {
+  [[gnu::cold, gnu::noinline]] message_builder& operator<<(char c) {
     s_ += c;
     return *this;
   }
@@ -48,7 +51,7 @@ public:
   message_builder& operator<<(F v) {
     return format_real(static_cast<double>(v));
   }
-  message_builder& operator<<(hex_value h) {
+  [[gnu::cold, gnu::noinline]] message_builder& operator<<(hex_value h) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%llx", static_cast<unsigned long long>(h.v));
     s_ += buf;
@@ -57,15 +60,15 @@ public:
   const std::string& str() const noexcept { return s_; }
 
 private:
-  message_builder& append_integer(long long v) {
+  [[gnu::cold, gnu::noinline]] message_builder& append_integer(long long v) {
     s_ += std::to_string(v);
     return *this;
   }
-  message_builder& append_integer(unsigned long long v) {
+  [[gnu::cold, gnu::noinline]] message_builder& append_integer(unsigned long long v) {
     s_ += std::to_string(v);
     return *this;
   }
-  message_builder& format_real(double v) {
+  [[gnu::cold, gnu::noinline]] message_builder& format_real(double v) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.*g", precision_, v);
     s_ += buf;

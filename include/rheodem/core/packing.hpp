@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "rheodem/boundary/periodic_box.hpp"
@@ -262,7 +263,7 @@ particles make_packing(const Box& box, const packing_params& in, packing_report*
   }
   set_radii(1.0);  // (already so, unless there was no relaxation step)
   compute_forces();
-  particles out = parts;
+  particles out = std::move(parts);
   for (std::size_t i = 0; i < n; ++i) {
     out.force[i] = {};
     out.torque[i] = {};

@@ -265,14 +265,16 @@ private:
   couette_run_plan plan_;
 
   /// Over MPI ranks the bed is cut across x and y, not along z unless the grid given asks for it:
-  /// the ranks above the bed would own nothing. Slabs (slab_domain) go along x, the periodic
-  /// direction: every rank then holds an equal share of the bed and meets both side walls.
+  /// the ranks above the bed would own nothing. Slabs (slab_domain) along z, their default, are
+  /// turned to x, the periodic direction: every rank then holds an equal share of the bed and
+  /// meets both side walls. Slabs along x or y, as given, are kept.
   void lay_out() {
     if constexpr (distributed) {
-      if constexpr (requires { sim.domain.axis(); })
-        sim.domain = typename System::domain_type(sim.domain.communicator(), 0);
-      else
+      if constexpr (requires { sim.domain.axis(); }) {
+        if (sim.domain.axis() == 2) sim.domain = typename System::domain_type(sim.domain.communicator(), 0);
+      } else {
         sim.domain.keep_whole(2);
+      }
     }
   }
 

@@ -29,7 +29,7 @@ struct homogeneous_shear_params {
   std::uint64_t seed = 1;
   double skin = 0.3;
 
-  void validate() const {
+  [[gnu::cold]] void validate() const {  // (cold: run once, compiled for size)
     rheodem::detail::require_open("nu", nu, 0.0, 0.66);
     rheodem::detail::require_non_negative("mu", mu);
     rheodem::detail::require_half_open("e", e, 0.0, 1.0);

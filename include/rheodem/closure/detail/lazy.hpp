@@ -12,24 +12,23 @@
 // default, so calls and overloads are as with the plain types.
 #pragma once
 
+#include <type_traits>
+
 #include <Eigen/Core>
 
 namespace rheodem::closure::lazy {
 
-template <class T, int D>
-struct dependent {
-  using type = T;
-};
-template <class T, int D>
-using type = typename dependent<T, D>::type;
-
-/// The same for a function template on a type (a solver on its model's type).
+/// T, named through a template parameter D (a type): dependent on it, whatever T is.
 template <class T, class D>
 struct dependent_on {
   using type = T;
 };
+/// For a function template on a type (a solver on its model's type).
 template <class T, class D>
 using type_for = typename dependent_on<T, D>::type;
+/// For the closures' template <int Lazy = 0> functions.
+template <class T, int D>
+using type = type_for<T, std::integral_constant<int, D>>;
 
 template <int D>
 using mat3 = type<Eigen::Matrix3d, D>;
