@@ -11,10 +11,8 @@ cd "$(dirname "$0")/.."
 inc=$(realpath "${1:-include}")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-printf '#include <Eigen/Dense>\nint main() {}\n' > "$work/eigen.cpp"
-printf '#include <rheodem/rheodem.hpp>\nint main() {}\n' > "$work/umbrella.cpp"
-printf '#include <rheodem/dem.hpp>\nint main() {}\n' > "$work/dem.cpp"
-cp bench/compile_time_user.cpp "$work/user.cpp"
+. bench/compile_tus.sh
+write_compile_tus "$work"
 # The cc1plus command line g++ runs for these flags (the driver's own work is not counted).
 flags=(-std=c++20 -O2 -fopenmp -I"$inc" -I/usr/include/eigen3)
 count() {

@@ -14,10 +14,8 @@ reps=${1:-5}
 cxx=${2:-g++}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-printf '#include <Eigen/Dense>\nint main() {}\n' > "$work/eigen.cpp"
-printf '#include <rheodem/rheodem.hpp>\nint main() {}\n' > "$work/umbrella.cpp"
-printf '#include <rheodem/dem.hpp>\nint main() {}\n' > "$work/dem.cpp"
-cp bench/compile_time_user.cpp "$work/user.cpp"
+. bench/compile_tus.sh
+write_compile_tus "$work"
 flags=(-std=c++20 -O2 -fopenmp -Iinclude -I/usr/include/eigen3 -c)
 for r in $(seq "$reps"); do
   for tu in eigen umbrella dem user; do
