@@ -263,16 +263,17 @@ private:
   static constexpr bool distributed = Sim::domain_type::distributed;
 
   /// Sum n values over the ranks of domain d, in place (region_state: every field but the
-  /// volume, which is the region's on every rank; vec3: its components).
+  /// volume, which is the region's on every rank; vec3: its components). Through flat_, a member
+  /// whose buffer is reused from sample to sample (no allocation per sample once sized).
   template <class D, class T>
-  static void reduce(const D& d, T* x, std::size_t n) {
+  void reduce(const D& d, T* x, std::size_t n) {
     static_assert(std::is_trivially_copyable_v<T> && sizeof(T) % sizeof(double) == 0);
-    std::vector<double> flat(n * sizeof(T) / sizeof(double));
-    if (!flat.empty()) std::memcpy(flat.data(), x, n * sizeof(T));
-    d.sum_in_place(flat.data(), flat.size());
+    flat_.resize(n * sizeof(T) / sizeof(double));
+    if (!flat_.empty()) std::memcpy(flat_.data(), x, n * sizeof(T));
+    d.sum_in_place(flat_.data(), flat_.size());
     for (std::size_t k = 0; k < n; ++k) {
       T v;
-      std::memcpy(static_cast<void*>(&v), flat.data() + k * sizeof(T) / sizeof(double), sizeof(T));
+      std::memcpy(static_cast<void*>(&v), flat_.data() + k * sizeof(T) / sizeof(double), sizeof(T));
       if constexpr (std::is_same_v<T, region_state>) v.volume = x[k].volume;
       x[k] = v;
     }
@@ -308,6 +309,7 @@ private:
   std::vector<double> frac_, solid_vol_, inertia_;
   std::vector<vec3> spin_;
   std::vector<region_state> slab_all_;  // distributed: the slabs' global sums for the means
+  std::vector<double> flat_;            // distributed: reduce()'s buffer
 };
 
 /// One-off measurement of the current step (allocates; use a sampler object in a loop).
