@@ -51,7 +51,7 @@ struct packing_report {
 
 namespace detail {
 /// The harmonic overlap forces of the packing's fictitious dynamics (frictionless linear springs,
-/// kn = 1, no damping: the particles' stored velocities are zero) into p.force, each pair once
+/// kn = 1, γ_n = 0: no velocity enters) into p.force, each pair once
 /// from its listed i; returns the largest δ/d. The packing's own loop rather than a simulation of
 /// its own: that would compile a second copy of the engine's force loop, rebuild and state, for
 /// this one-off use, in every TU that builds a scene (docs/performance.md, Compile time).
@@ -65,9 +65,7 @@ double packing_overlap_forces(particles& p, const neighbor::verlet_list& nl, con
                               std::vector<unsigned char>& touching) {
   using law = contact::linear_frictionless;
   const auto shift = contact::loop_detail::image_shifts(box);
-  const auto flow = box.streaming();
   const vec3* const x = p.position.data();
-  const vec3* const v = p.velocity.data();
   const double* const radius = p.radius.data();
   const double* const mass = p.mass.data();
   const std::uint32_t* const offsets = nl.offsets.data();
@@ -82,15 +80,14 @@ double packing_overlap_forces(particles& p, const neighbor::verlet_list& nl, con
   // (threads only where there is work for them: a small packing runs its 10⁴ passes faster alone)
 #pragma omp parallel for schedule(static) reduction(max : max_ov) if (n >= 2048)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const vec3 xi = x[i], vi = v[i];
+    const vec3 xi = x[i];
     const double ai = radius[i], mi = mass[i];
     for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
       const std::uint32_t j = partner[k];
       const auto pair = contact::loop_detail::branch(xi, ai, x, radius, shift.data(), image, j, k);
       touch[k] = pair.touching();
       if (!touch[k]) continue;
-      const contact::geometry g = contact::loop_detail::normal_geometry(pair, ai, radius[j], mi, mass[j],
-                                                                        vi - v[j] + flow.relative_velocity(pair.r));
+      const contact::geometry g = contact::loop_detail::normal_geometry(pair, ai, radius[j], mi, mass[j], vec3{});
       law::history<double> h{};
       const contact::force_pair fp = law::evaluate(prm, g, h, 0.0);
       pf[k] = fp.fn + fp.ft;
@@ -241,27 +238,22 @@ particles make_packing(const Box& box, const packing_params& in, packing_report*
     }
     if (nlist.needs_rebuild(parts, b, 0.0)) rebuild();
   };
-  // Growth, then relaxation at the final radii until the overlap bound holds: one loop, so that
-  // the step is compiled once.
-  const int growth = std::max(in.growth_iterations, 0);
-  const int last = growth + std::max(in.max_relax_iterations, 0);
   int it = 0;
   double g_built = g0;
-  for (; it < last; ++it) {
-    if (it < growth) {
-      const double g = g0 * std::pow(1.0 / g0, double(it + 1) / growth);
-      set_radii(g);
-      if ((g - g_built) * in.diameter > 0.2 * nlist.skin) {  // radius growth eats the skin too
-        rebuild();
-        g_built = g;
-      }
-    } else if (it == growth) {
-      set_radii(1.0);
+  for (; it < in.growth_iterations; ++it) {
+    const double g = g0 * std::pow(1.0 / g0, double(it + 1) / in.growth_iterations);
+    set_radii(g);
+    if ((g - g_built) * in.diameter > 0.2 * nlist.skin) {  // radius growth eats the skin too
+      rebuild();
+      g_built = g;
     }
     relax_step();
-    if (it >= growth && max_overlap < 0.9 * in.max_overlap) break;  // margin: the last step moves a little
   }
-  set_radii(1.0);  // (already so, unless there was no relaxation step)
+  set_radii(1.0);
+  for (int r = 0; r < in.max_relax_iterations; ++r, ++it) {
+    relax_step();
+    if (max_overlap < 0.9 * in.max_overlap) break;  // margin: the last step moves a little
+  }
   compute_forces();
   particles out = std::move(parts);
   for (std::size_t i = 0; i < n; ++i) {
