@@ -6,7 +6,7 @@
 Studies (default: all but heldout): op_nu, op_kstar, pte, fits, rop_kt, models, couette,
 couette_params, couette_op_nu (not in the quick preset); heldout (the closures' out-of-sample
 states, validation/heldout/design.csv), mu_i (μ(I) at imposed pressure) and op_e (training states
-at e = 0.5 and 0.9), only when named.
+at e = 0.5 and 0.9), op_mu (training states at μ_p = 0.05, 0.2, 0.3), only when named.
 Each DEM point runs one example program (build/examples/homogeneous_shear or couette_slice,
 `--json`) and its JSON result is cached under OUT/runs/: a killed sweep resumes where it stopped
 (points already done are not rerun; a point whose example supports --resume continues from its
@@ -39,7 +39,8 @@ PRESETS = {
                   couette_rates=[(0.05, 0.0), (0.3, 0.0), (0.05, 0.0032), (2.0, 0.0032)],
                   wall_shear_nus=[], wall_shear_box=6, wall_shear_time=10.0,  # couette_op_nu: none in quick
                   mu_i_box=6, mu_i_mus=[0.5], mu_i_Is=[0.05, 0.1, 0.2, 0.5],
-                  e_nus=[0.45, 0.60], e_mus=[0.1], e_values=[0.5, 0.9]),
+                  e_nus=[0.45, 0.60], e_mus=[0.1], e_values=[0.5, 0.9],
+                  mid_mus=[0.3], mid_nus=[0.55, 0.60], mid_soft=[]),
     # medium: what one session of this project can afford on 2 cores (about half an hour):
     # box 10 (~1200 particles), warm-up 3 + 12 averaged strain units, k* up to 1e6 (1e7 for Fig. 4.12).
     "medium": dict(box=10, warmup=3.0, strain=12.0, nus=[0.45, 0.50, 0.55, 0.58, 0.60, 0.62],
@@ -51,7 +52,9 @@ PRESETS = {
                    couette_rates=[(0.05, 0.0), (0.3, 0.0), (0.05, 0.0032), (0.14, 0.0032), (0.3, 0.0032), (0.6, 0.0032)],
                    wall_shear_nus=[0.50, 0.55, 0.58, 0.60, 0.61, 0.62, 0.63], wall_shear_box=8, wall_shear_time=20.0,
                    mu_i_box=8, mu_i_mus=[0.1, 0.5, 1.0], mu_i_Is=[0.03, 0.06, 0.12, 0.25, 0.5],
-                   e_nus=[0.45, 0.52, 0.57, 0.60, 0.62], e_mus=[0.1, 0.5, 1.0], e_values=[0.5, 0.9]),
+                   e_nus=[0.45, 0.52, 0.57, 0.60, 0.62], e_mus=[0.1, 0.5, 1.0], e_values=[0.5, 0.9],
+                   mid_mus=[0.05, 0.2, 0.3], mid_nus=[0.50, 0.55, 0.58, 0.59, 0.60, 0.61, 0.62],
+                   mid_soft=[(nu, 0.3, ks, e) for e in (0.5, 0.9) for ks in (1e4, 1e6) for nu in (0.58, 0.60)]),
     "full": dict(box=14, warmup=5.0, strain=20.0, nus=[0.45, 0.50, 0.55, 0.58, 0.60, 0.62],
                  mus=[0.1, 0.5, 1.0], kstars=[2.5e4, 1e5, 1e7], kstar_sweep=[1e4, 1e5, 1e6, 1e7],
                  pte_nus=[0.45, 0.53, 0.58, 0.60, 0.62], fit_nus=[0.45, 0.50, 0.55, 0.58, 0.60, 0.62],
@@ -61,7 +64,9 @@ PRESETS = {
                  couette_rates=[(0.05, 0.0), (0.3, 0.0), (0.05, 0.0032), (0.14, 0.0032), (0.3, 0.0032), (0.6, 0.0032)],
                  wall_shear_nus=[0.50, 0.55, 0.58, 0.59, 0.60, 0.61, 0.62, 0.63], wall_shear_box=14, wall_shear_time=40.0,
                  mu_i_box=14, mu_i_mus=[0.1, 0.5, 1.0], mu_i_Is=[0.01, 0.03, 0.06, 0.12, 0.25, 0.5],
-                 e_nus=[0.45, 0.52, 0.57, 0.60, 0.62], e_mus=[0.1, 0.5, 1.0], e_values=[0.5, 0.9]),
+                 e_nus=[0.45, 0.52, 0.57, 0.60, 0.62], e_mus=[0.1, 0.5, 1.0], e_values=[0.5, 0.9],
+                 mid_mus=[0.05, 0.2, 0.3], mid_nus=[0.50, 0.55, 0.58, 0.59, 0.60, 0.61, 0.62],
+                 mid_soft=[(nu, 0.3, ks, e) for e in (0.5, 0.9) for ks in (1e4, 1e6) for nu in (0.58, 0.60)]),
 }
 
 
@@ -208,6 +213,19 @@ def study_op_e(R, P):
     res = R.run_all("op_e", "homogeneous_shear", [shear_args(P, nu, mu, ks, e) for nu, mu, ks, e in pts])
     rows = [shear_row(nu, mu, ks, e, r) for (nu, mu, ks, e), r in zip(pts, res) if r]
     write_csv(os.path.join(R.out, "op_e.csv"), rows)
+    return rows
+
+
+def study_op_mu(R, P):
+    """Training states between and below the frictions of op_nu (μ_p = 0.05, 0.2, 0.3 beside 0.1,
+    0.5, 1.0; e = 0.7, k* = 1e5), dense around the jamming point, plus a few at e = 0.5 and 0.9 near
+    it at k* = 1e4 and 1e6: the data that pin the shape of a closure's φ_c(μ_p) and the coupling of
+    its restitution terms to the softness. Chosen after the held-out errors of docs/validation.md §9
+    pointed there; none of them is a held-out state."""
+    pts = [(nu, mu, 1e5, 0.7) for mu in P["mid_mus"] for nu in P["mid_nus"]] + list(P["mid_soft"])
+    res = R.run_all("op_mu", "homogeneous_shear", [shear_args(P, nu, mu, ks, e) for nu, mu, ks, e in pts])
+    rows = [shear_row(nu, mu, ks, e, r) for (nu, mu, ks, e), r in zip(pts, res) if r]
+    write_csv(os.path.join(R.out, "op_mu.csv"), rows)
     return rows
 
 
@@ -603,9 +621,10 @@ def study_mu_i(R, P):
 STUDIES = dict(op_nu=study_op_nu, op_kstar=study_op_kstar, pte=study_pte, fits=study_fits,
                rop_kt=study_rop_kt, models=study_models, couette=study_couette,
                couette_params=study_couette_params, couette_op_nu=study_couette_op_nu,
-               heldout=study_heldout, mu_i=study_mu_i, op_e=study_op_e)
+               heldout=study_heldout, mu_i=study_mu_i, op_e=study_op_e,
+               op_mu=study_op_mu)
 # Run only when named: the held-out states are the closures' test, not part of a reproduction.
-ON_REQUEST = {"heldout", "mu_i", "op_e"}
+ON_REQUEST = {"heldout", "mu_i", "op_e", "op_mu"}
 
 
 # ---- the quick preset's trend checks (CI) -----------------------------------------------------
