@@ -53,9 +53,9 @@ const char* usage =
     "  --alpha-visc A   KTGF viscosity factor (2+A)/3, > -2 (default 1.3, thesis; MFIX 1.6; Lun 1)\n"
     "  --convention C   strain-rate invariant of the PTE: consistent (D:D) or gdot2 (thesis Table 4.1)\n"
     "  --restitution-exponent B, --restitution-mu-ref M   chialvo's restitution factor\n"
-    "                   ((1-e)/(1-e_ref))^(-B exp(-mu_p/M)); default the calibrated 0.3451, 1.130; B = 0: off\n"
-    "  --phi-c-slope S  chialvo's jamming point phi_c(mu_p) + S (e - e_ref), e_ref = 0.7 (default 0: off;\n"
-    "                   fit_closures --model chialvo --jamming-shift fits S, B, M: docs/validation.md section 9)\n"
+    "                   ((1-e)/(1-e_ref))^(-B exp(-mu_p/M)); default the calibrated 0.3419, 8.036; B = 0: off\n"
+    "  --phi-c-slope S  chialvo's jamming point phi_c(mu_p) + S (e - e_ref), e_ref = 0.7 (default the calibrated\n"
+    "                   0.008116; 0: off; fit_closures --model chialvo --jamming-shift fits S, B, M)\n"
     "  --sweep A:B:N    N log-spaced shear rates from A to B; every model's tau and p to --csv FILE\n"
     "  --json           print one JSON object on stdout";
 

@@ -23,6 +23,7 @@
 //   fit_closures --model mu-i --csv FILE
 //   fit_closures --model chialvo --csv FILE[,FILE...] [--e E] [--nu-min V] [--nu-max V]
 //                [--phi-c auto|fixed|single|end-points|law] [--mu-c auto|fixed|single|end-points|law]
+//                [--a-qs fixed|law]
 //                [--exponents] [--mu-exponent] [--restitution] [--jamming-shift] [--rho-s R] [--d D] [--gdot G]
 //   fit_closures --model op-closure --csv FILE[,FILE...] [--unweighted]
 // FILE: a CSV with a header holding at least nu, mu, kstar, op and the tensor components
@@ -117,6 +118,7 @@ int run_chialvo(const rheodem::cli::parser& args) {
   const double d = args.get_double("--d", 1.0, 0.0, 1e30, true), gdot = args.get_double("--gdot", 1.0, 0.0, 1e30, true);
   const std::vector<std::string> modes = {"auto", "fixed", "single", "end-points", "law"};
   const std::string phi_mode = args.get_string("--phi-c", "auto", modes), mu_mode = args.get_string("--mu-c", "auto", modes);
+  const std::string qs_mode = args.get_string("--a-qs", "fixed", {"fixed", "law"});  // law: a_qs(μ_p), ≥ 3 frictions
   std::vector<dem_state> st, all_e;
   std::set<std::tuple<double, double, double, double>> seen;
   bool have_p_err = true;  // every file has p_err: --jamming-shift is weighted by it
@@ -144,6 +146,7 @@ int run_chialvo(const rheodem::cli::parser& args) {
   chialvo::pressure_fit_options popt;
   popt.exponents = args.has("--exponents");
   popt.phi_c = law_mode(phi_mode, mus.size());
+  popt.a_qs = qs_mode == "law" ? chialvo::friction_law_fit::law : chialvo::friction_law_fit::fixed;
   chialvo::friction_fit_options fopt;
   fopt.exponent = args.has("--mu-exponent");
   fopt.mu_c = law_mode(mu_mode, mus.size());
@@ -182,6 +185,7 @@ int run_chialvo(const rheodem::cli::parser& args) {
   j.begin_object("params")
       .value("phi_c_0", q.phi_c_0).value("phi_c_inf", q.phi_c_inf).value("phi_c_mu_ref", q.phi_c_mu_ref)
       .value("phi_c_override", q.phi_c_override).value("a_qs", q.a_qs).value("exp_qs", q.exp_qs)
+      .value("a_qs_0", q.a_qs_0).value("a_qs_mu_ref", q.a_qs_mu_ref)
       .value("a_int", q.a_int).value("exp_int", q.exp_int).value("a_inertial", q.a_inertial)
       .value("exp_inertial", q.exp_inertial).value("mu_c_0", q.mu_c_0).value("mu_c_inf", q.mu_c_inf)
       .value("mu_c_ref", q.mu_c_ref).value("dmu", q.dmu).value("I0", q.I0).value("mu_exponent", q.mu_exponent)
@@ -321,6 +325,8 @@ int main(int argc, char** argv) {
                    "  --phi-c MODE       jamming point: auto|fixed|single|end-points|law (default auto: as much\n"
                    "                     of phi_c(mu_p) as the distinct mu_p determine)\n"
                    "  --mu-c MODE        critical stress ratio mu_c(mu_p), same modes (default auto)\n"
+                   "  --a-qs MODE        quasi-static prefactor: fixed (one a_qs, default) or law (a_qs(mu_p) =\n"
+                   "                     a_qs + (a_qs_0 - a_qs) exp(-mu_p/a_qs_mu_ref); >= 3 distinct mu_p)\n"
                    "  --exponents        fit the three pressure exponents too\n"
                    "  --mu-exponent      fit the exponent of (I0/I) in the stress ratio too\n"
                    "  --restitution      then fit the restitution factor (beta, mu_e) on the rows at every e\n"
@@ -335,7 +341,7 @@ int main(int argc, char** argv) {
                    "--model mu-i: mu(I) = mu_s + (mu_2 - mu_s) I/(I0 + I) and phi(I) = phi_c - a I per particle\n"
                    "  friction, weighted by the standard errors, on columns mu, I, mu_eff, phi [, mu_eff_err, phi_err]\n"
                    "  (pressure-controlled homogeneous shear: scripts/reproduce.py mu_i).");
-  args.flag("--csv").flag("--model").flag("--e").flag("--nu-min").flag("--nu-max").flag("--phi-c").flag("--mu-c");
+  args.flag("--csv").flag("--model").flag("--e").flag("--nu-min").flag("--nu-max").flag("--phi-c").flag("--mu-c").flag("--a-qs");
   args.flag("--rho-s").flag("--d").flag("--gdot").option("--json").option("--exponents").option("--mu-exponent")
       .option("--restitution").option("--jamming-shift").option("--unweighted");
   args.parse();

@@ -406,19 +406,18 @@ HELDOUT_MODELS = [  # (column tag, closure_table --model, DEM inputs)
     ("chialvo", "chialvo", ()), ("ktgf", "ktgf", ()), ("jop_kt", "jop-kt", ()), ("losert", "losert", ()),
     ("fsm", "fsm", ()), ("rop_kt", "rop-kt", ("op",)), ("rop_fsm", "rop-fsm", ("op",)),
     ("rop_kt_demT", "rop-kt", ("op", "T")), ("mu_i", "mu-i", ("p",)),
-    # Chialvo variants (closure_table flags): without the restitution factor, and with the
-    # e-dependent jamming point fitted on the training states (chialvo_variant_args)
-    ("chialvo_e_indep", "chialvo", ()), ("chialvo_phic", "chialvo", ()),
+    # Chialvo variant (closure_table flags): without its restitution terms (factor and φ_c shift)
+    ("chialvo_e_indep", "chialvo", ()),
     # the ROP models with rho from the global OP closure (closure/order_parameter_closure.hpp,
     # constants fitted on the training states: op_closure_fit): no DEM input
     ("rop_kt_op_closure", "rop-kt", ()), ("rop_fsm_op_closure", "rop-fsm", ()),
 ]
-# fixed closure_table arguments of a variant; chialvo_phic's are filled by chialvo_variant_args
-HELDOUT_EXTRA = {"chialvo_e_indep": ["--restitution-exponent", 0],
+# fixed closure_table arguments of a variant
+HELDOUT_EXTRA = {"chialvo_e_indep": ["--restitution-exponent", 0, "--phi-c-slope", 0],
                  "rop_kt_op_closure": ["--op", "closure"], "rop_fsm_op_closure": ["--op", "closure"]}
 # the tag whose row carries the closure's own rho prediction (column op_<tag>, quantity "op")
 OP_CLOSURE_TAG = "rop_kt_op_closure"
-CHIALVO_TRAINING = ["op_nu", "op_kstar", "models", "rop_kt", "op_e"]  # every training study, all e
+CHIALVO_TRAINING = ["op_nu", "op_kstar", "models", "rop_kt", "op_e", "op_mu"]  # every training study, all e
 REGIME_BAND = (0.02, 0.01)  # inertial below φ_c − 0.02, quasi-static above φ_c + 0.01
 
 
@@ -432,25 +431,21 @@ def heldout_regime(nu, mu):
     return ("inertial" if nu < phi_c - below else "quasi-static" if nu > phi_c + above else "intermediate"), phi_c
 
 
-def chialvo_variant_args(R):
-    """closure_table flags of the Chialvo closure with an e-dependent jamming point: beta, mu_e and
-    the slope of phi_c(mu_p, e) fitted by the library (fit_closures --model chialvo --jamming-shift,
-    weighted by the DEM's p_err) on the committed training CSVs only; the fit is kept as
-    OUT/chialvo_jamming_shift_fit.json. None when a training CSV is missing."""
+def chialvo_fit(R):
+    """The Chialvo closure's calibration by the library (fit_closures --model chialvo --a-qs law
+    --jamming-shift) on the committed training CSVs only, kept as OUT/chialvo_fit.json: the
+    constants the defaults are (tests/closure/test_chialvo_fit.cpp pins them to this fit)."""
     files = [os.path.join(R.out, f + ".csv") for f in CHIALVO_TRAINING]
     if not all(os.path.exists(f) for f in files):
-        print("[heldout] chialvo_phic left out: a training CSV is missing", file=sys.stderr)
-        return None
+        print("[heldout] chialvo_fit left out: a training CSV is missing", file=sys.stderr)
+        return
     p = subprocess.run([example("fit_closures", R.build), "--model", "chialvo", "--csv", ",".join(files),
-                        "--jamming-shift"], capture_output=True, text=True)
+                        "--a-qs", "law", "--jamming-shift"], capture_output=True, text=True)
     if p.returncode != 0:
-        raise RuntimeError(f"fit_closures --jamming-shift failed: {p.stderr.strip()}")
+        raise RuntimeError(f"fit_closures --model chialvo failed: {p.stderr.strip()}")
     fit = json.loads(p.stdout)
-    with open(os.path.join(R.out, "chialvo_jamming_shift_fit.json"), "w") as f:
+    with open(os.path.join(R.out, "chialvo_fit.json"), "w") as f:
         json.dump({k: v for k, v in fit.items() if k != "states"}, f, indent=1)
-    q = fit["params"]
-    return ["--restitution-exponent", repr(q["restitution_exponent"]), "--restitution-mu-ref",
-            repr(q["restitution_mu_ref"]), "--phi-c-slope", repr(q["phi_c_restitution_slope"])]
 
 
 def op_closure_fit(R):
@@ -479,9 +474,6 @@ def heldout_predictions(R, row, extra_of=HELDOUT_EXTRA):
     """Add tau_<tag>, p_<tag> (and T_<tag> for the kinetic-theory models) to a held-out row."""
     given = {"op": ["--op", row["op"]], "T": ["--temperature", row["T"]], "p": ["--pressure", row["p"]]}
     for tag, model, inputs in HELDOUT_MODELS:
-        if tag == "chialvo_phic" and tag not in extra_of:  # its fit needs the training CSVs
-            row["tau_" + tag] = row["p_" + tag] = row["T_" + tag] = float("nan")
-            continue
         extra = [a for k in inputs for a in given[k]] + list(extra_of.get(tag, []))
         try:
             m = R.closure("--model", model, "--nu", row["nu"], "--e", row["e"], "--mu", row["mu"], "--gdot", 1,
@@ -560,9 +552,7 @@ def study_heldout(R, P):
     pts = [(float(d["nu"]), float(d["mu"]), float(d["kstar"]), float(d["e"])) for d in design]
     res = R.run_all("heldout", "homogeneous_shear", [shear_args(P, nu, mu, ks, e) for nu, mu, ks, e in pts])
     extra_of = dict(HELDOUT_EXTRA)
-    phic = chialvo_variant_args(R)
-    if phic:
-        extra_of["chialvo_phic"] = phic
+    chialvo_fit(R)
     op_closure_fit(R)
     rows = []
     for d, (nu, mu, ks, e), r in zip(design, pts, res):

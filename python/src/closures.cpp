@@ -297,7 +297,7 @@ void bind_params(py::module_& m) {
   }));
 #define RHEODEM_CH(f) ch.def_readwrite(#f, &rc::chialvo::params::f)
   RHEODEM_CH(phi_c_0); RHEODEM_CH(phi_c_inf); RHEODEM_CH(phi_c_mu_ref); RHEODEM_CH(phi_c_override);
-  RHEODEM_CH(a_qs); RHEODEM_CH(exp_qs); RHEODEM_CH(a_int); RHEODEM_CH(exp_int);
+  RHEODEM_CH(a_qs); RHEODEM_CH(exp_qs); RHEODEM_CH(a_qs_0); RHEODEM_CH(a_qs_mu_ref); RHEODEM_CH(a_int); RHEODEM_CH(exp_int);
   RHEODEM_CH(a_inertial); RHEODEM_CH(exp_inertial); RHEODEM_CH(mu_c_0); RHEODEM_CH(mu_c_inf);
   RHEODEM_CH(mu_c_ref); RHEODEM_CH(dmu); RHEODEM_CH(I0); RHEODEM_CH(mu_exponent); RHEODEM_CH(strain_rate_floor);
   RHEODEM_CH(e_ref); RHEODEM_CH(restitution_exponent); RHEODEM_CH(restitution_mu_ref);
@@ -688,18 +688,24 @@ void bind_fsm_losert_mui_chialvo(py::module_& m) {
     b.each([&](std::size_t i) { put(out, i, rc::chialvo::stress_ratio(b.s(0, i), b.s(1, i), cp)); });
     return b.finish(out);
   }, "mu_p"_a, "I"_a, "params"_a = py::none(), "Stress ratio mu(mu_p, I).");
-  m.def("chialvo_pressure_hat", [](py::object delta_phi, py::object gamma_hat, std::optional<rc::chialvo::params> p) {
+  m.def("chialvo_pressure_hat", [](py::object delta_phi, py::object gamma_hat, std::optional<rc::chialvo::params> p,
+                                   py::object mu_p) {
     const auto cp = or_default(p);
-    batch b({scalar(delta_phi, "delta_phi"), scalar(gamma_hat, "gamma_hat")});
+    const bool with_mu = !mu_p.is_none();  // the friction law of a_qs; without mu_p, a_qs as given
+    batch b = with_mu ? batch({scalar(delta_phi, "delta_phi"), scalar(gamma_hat, "gamma_hat"), scalar(mu_p, "mu_p")})
+                      : batch({scalar(delta_phi, "delta_phi"), scalar(gamma_hat, "gamma_hat")});
     outputs o(b, {{"p_hat", false}, {"dominant", false}});
     b.each([&](std::size_t i) {
-      const auto r = rc::chialvo::pressure_hat(b.s(0, i), b.s(1, i), cp);
+      const double qf = with_mu ? rc::chialvo::quasi_static_factor(b.s(2, i), cp) : 1.0;
+      const auto r = rc::chialvo::pressure_hat(b.s(0, i), b.s(1, i), cp, 1.0, qf);
       put(o[0], i, r.p_hat);
       put(o[1], i, static_cast<double>(static_cast<int>(r.dominant)));
     });
     return o.dict();
-  }, "delta_phi"_a, "gamma_hat"_a, "params"_a = py::none(),
-     "Blended dimensionless pressure p_hat; dominant = index into CHIALVO_REGIMES.");
+  }, "delta_phi"_a, "gamma_hat"_a, "params"_a = py::none(), "mu_p"_a = py::none(),
+     "Blended dimensionless pressure p_hat; dominant = index into CHIALVO_REGIMES. With mu_p, the "
+     "quasi-static asymptote has the friction law a_qs(mu_p) (params.a_qs_0, a_qs_mu_ref) as in "
+     "chialvo_evaluate; without it, params.a_qs (the mu_p -> infinity value of that law).");
   m.attr("CHIALVO_REGIMES") = py::make_tuple(rc::chialvo::regime_name(rc::chialvo::regime::quasi_static),
                                              rc::chialvo::regime_name(rc::chialvo::regime::intermediate),
                                              rc::chialvo::regime_name(rc::chialvo::regime::inertial));

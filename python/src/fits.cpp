@@ -109,10 +109,11 @@ std::vector<Eigen::Matrix3d> to_tensors(const py::handle& obj, const char* name,
 // ---- results as dicts --------------------------------------------------------------------------
 
 /// The fields of chialvo::params in fit_closures' "params" object (its order).
-constexpr std::array<std::pair<const char*, double ch::params::*>, 20> chialvo_fields{{
+constexpr std::array<std::pair<const char*, double ch::params::*>, 22> chialvo_fields{{
     {"phi_c_0", &ch::params::phi_c_0}, {"phi_c_inf", &ch::params::phi_c_inf},
     {"phi_c_mu_ref", &ch::params::phi_c_mu_ref}, {"phi_c_override", &ch::params::phi_c_override},
-    {"a_qs", &ch::params::a_qs}, {"exp_qs", &ch::params::exp_qs}, {"a_int", &ch::params::a_int},
+    {"a_qs", &ch::params::a_qs}, {"exp_qs", &ch::params::exp_qs}, {"a_qs_0", &ch::params::a_qs_0},
+    {"a_qs_mu_ref", &ch::params::a_qs_mu_ref}, {"a_int", &ch::params::a_int},
     {"exp_int", &ch::params::exp_int}, {"a_inertial", &ch::params::a_inertial},
     {"exp_inertial", &ch::params::exp_inertial}, {"mu_c_0", &ch::params::mu_c_0}, {"mu_c_inf", &ch::params::mu_c_inf},
     {"mu_c_ref", &ch::params::mu_c_ref}, {"dmu", &ch::params::dmu}, {"I0", &ch::params::I0},
@@ -223,7 +224,7 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
                            const py::object& tau_, const py::object& e_, double e_filter, double nu_min, double nu_max,
                            const std::string& phi_c, const std::string& mu_c, bool exponents, bool mu_exponent,
                            double rho_s, double d, double gdot, const std::optional<ch::params>& start_,
-                           bool restitution, const py::object& p_err_, bool jamming_shift) {
+                           bool restitution, const py::object& p_err_, bool jamming_shift, const std::string& a_qs) {
   using rheodem::detail::require_closed;
   // the example's flag ranges: --e in (0, 1], --nu-min/--nu-max in [0, 1], --rho-s, --d, --gdot in (0, 1e30]
   rheodem::detail::require_half_open("e_filter", e_filter, 0.0, 1.0);
@@ -260,6 +261,8 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
   ch::pressure_fit_options popt;
   popt.exponents = exponents;
   popt.phi_c = law_mode(phi_c, "phi_c", mus.size());
+  if (a_qs != "fixed" && a_qs != "law") throw py::value_error("a_qs = '" + a_qs + "': must be 'fixed' or 'law'");
+  popt.a_qs = a_qs == "law" ? ch::friction_law_fit::law : ch::friction_law_fit::fixed;
   ch::friction_fit_options fopt;
   fopt.exponent = mu_exponent;
   fopt.mu_c = law_mode(mu_c, "mu_c", mus.size());
@@ -351,10 +354,11 @@ void init_fits(py::module_& m) {
         py::kw_only(), "e_filter"_a = 0.7, "nu_min"_a = 0.0, "nu_max"_a = 1.0, "phi_c"_a = "auto", "mu_c"_a = "auto",
         "exponents"_a = false, "mu_exponent"_a = false, "rho_s"_a = 6.0 / std::numbers::pi, "d"_a = 1.0,
         "gdot"_a = 1.0, "start"_a = py::none(), "restitution"_a = false, "p_err"_a = py::none(),
-        "jamming_shift"_a = false,
+        "jamming_shift"_a = false, "a_qs"_a = "fixed",
         "Calibrate the Chialvo-Sundaresan closure on DEM states (closure::chialvo::calibrate), as fit_closures "
         "--model chialvo: rows with e == e_filter (all rows when e is None) and nu_min <= nu <= nu_max, a repeated "
-        "(nu, mu, kstar, e) once. phi_c, mu_c: 'auto' | 'fixed' | 'single' | 'end-points' | 'law'. Returns the "
+        "(nu, mu, kstar, e) once. phi_c, mu_c: 'auto' | 'fixed' | 'single' | 'end-points' | 'law'; a_qs: 'fixed' | "
+        "'law' (--a-qs: the friction law of the quasi-static prefactor). Returns the "
         "example's JSON as a dict: model, samples, pressure_fit, friction_fit, params, errors_start, "
         "errors_fitted, states; restitution=True (--restitution) then fits the restitution factor on the rows "
         "at every e: restitution_fit, restitution_samples, errors_all_e_without_restitution, errors_all_e_fitted; "

@@ -20,9 +20,12 @@ namespace {
 
 using namespace rheodem::closure::chialvo;
 
-// A "true" parameter set away from the defaults (the fit starts from the defaults).
+// A "true" parameter set away from the defaults (the fit starts from the defaults). It keeps the
+// defaults' friction law of a_qs (the fits below keep the start's law unless told otherwise) and has
+// no e-shift of φ_c (the generators evaluate φ_c(μ_p); restitution_truth() adds one).
 params truth() {
   params p;
+  p.phi_c_restitution_slope = 0.0;
   p.a_qs = 0.25;
   p.a_int = 0.04;
   p.a_inertial = 0.035;
@@ -41,18 +44,20 @@ params truth() {
 // 1.0 under truth()), over four decades of k*: every parameter is exercised. No state lies within
 // 0.007 of φ_c: there ln p̂ has an infinite slope in φ_c (Δφ^{2/3}) and the fit crawls.
 // noise_p: σ of ln p̂; noise_mu: σ of μ (additive). μ is evaluated at the measured I = γ̂/√p̂.
-std::vector<sample> synthetic(const params& p, double noise_p, double noise_mu, std::uint64_t seed = 7) {
+std::vector<sample> synthetic(const params& p, double noise_p, double noise_mu, std::uint64_t seed = 7,
+                              std::initializer_list<double> frictions = {0.1, 0.5, 1.0}) {
   const rheodem::counter_rng rng(seed);
   std::uint64_t c = 0;
   std::vector<sample> out;
-  for (double mu_p : {0.1, 0.5, 1.0})
+  for (double mu_p : frictions)
     for (double nu : {0.50, 0.55, 0.57, 0.60, 0.63, 0.65})
       for (double ks : {1e4, 1e5, 1e6, 1e7}) {
         sample s;
         s.nu = nu;
         s.mu_p = mu_p;
         s.gamma_hat = 1.0 / std::sqrt(ks);
-        s.p_hat = pressure_hat(nu - jamming_fraction(mu_p, p), s.gamma_hat, p).p_hat * std::exp(noise_p * rng.normal(c++));
+        s.p_hat = pressure_hat(nu - jamming_fraction(mu_p, p), s.gamma_hat, p, 1.0, quasi_static_factor(mu_p, p)).p_hat *
+                  std::exp(noise_p * rng.normal(c++));
         s.friction = stress_ratio(mu_p, s.gamma_hat / std::sqrt(s.p_hat), p) + noise_mu * rng.normal(c++);
         out.push_back(s);
       }
@@ -63,7 +68,7 @@ double truth_value(const params& t, const std::string& name) {
   const std::map<std::string, double> v = {
       {"a_qs", t.a_qs}, {"a_int", t.a_int}, {"a_inertial", t.a_inertial}, {"phi_c_0", t.phi_c_0},
       {"phi_c_inf", t.phi_c_inf}, {"phi_c_mu_ref", t.phi_c_mu_ref}, {"mu_c_0", t.mu_c_0}, {"mu_c_inf", t.mu_c_inf},
-      {"mu_c_ref", t.mu_c_ref}, {"dmu", t.dmu}, {"I0", t.I0}};
+      {"mu_c_ref", t.mu_c_ref}, {"dmu", t.dmu}, {"I0", t.I0}, {"a_qs_0", t.a_qs_0}, {"a_qs_mu_ref", t.a_qs_mu_ref}};
   return v.at(name);
 }
 
@@ -103,10 +108,49 @@ TEST_CASE("chialvo fit: exact synthetic data give back the constants (from the d
   CHECK(c.pressure.iterations < 100);
   // the fitted parameter set is the model itself: pressure_hat and stress_ratio reproduce the data
   for (const auto& x : s) {
-    const double ph = pressure_hat(x.nu - jamming_fraction(x.mu_p, c.fitted), x.gamma_hat, c.fitted).p_hat;
+    const double ph = pressure_hat(x.nu - jamming_fraction(x.mu_p, c.fitted), x.gamma_hat, c.fitted, 1.0,
+                                   quasi_static_factor(x.mu_p, c.fitted)).p_hat;
     CHECK(ph == doctest::Approx(x.p_hat).epsilon(1e-10));
     CHECK(stress_ratio(x.mu_p, x.gamma_hat / std::sqrt(x.p_hat), c.fitted) == doctest::Approx(x.friction).epsilon(1e-10));
   }
+}
+
+TEST_CASE("chialvo fit: the friction law of a_qs is recovered from exact synthetic data") {
+  // a_qs(μ_p) = a_qs + (a_qs_0 − a_qs) exp(−μ_p/a_qs_mu_ref): rising threefold with friction, as
+  // the project's DEM does; four frictions, so the law is over-determined by the quasi-static states.
+  params t = truth();
+  t.a_qs_0 = 0.08;
+  t.a_qs_mu_ref = 0.35;
+  const auto s = synthetic(t, 0.0, 0.0, 7, {0.1, 0.3, 0.5, 1.0});
+  pressure_fit_options o = law_p();
+  o.a_qs = friction_law_fit::law;
+  const fit_report r = fit_pressure(s, params{}, o);  // from the defaults' law
+  REQUIRE(r.values.size() == 8);
+  for (const auto& v : r.values) {
+    CAPTURE(v.name);
+    CHECK(std::abs(v.value / truth_value(t, v.name) - 1.0) < 1e-8);  // zero-residual problem, as above
+  }
+  CHECK(r.rms_residual < 1e-12);
+  CHECK(r.iterations < 100);
+  // the law acts in the quasi-static asymptote only, and evaluate() applies it
+  CHECK(quasi_static_factor(0.3, t) == doctest::Approx(1.0 + (0.08 / 0.25 - 1.0) * std::exp(-0.3 / 0.35)).epsilon(1e-15));
+  params off = truth();
+  off.a_qs_mu_ref = 0.0;  // no law: one a_qs
+  CHECK(quasi_static_factor(0.3, off) == 1.0);
+  const double k_n = 1e5 * (6.0 / std::numbers::pi);  // k* = 1e5 at γ̇ = d = 1, ρ_s = 6/π
+  rheodem::closure::flow_state st;
+  st.nu = 0.63;
+  st.mu_p = 0.3;
+  st.grad_u = Eigen::Matrix3d::Zero();
+  st.grad_u(0, 1) = 1.0;
+  const double phc = jamming_fraction(0.3, t);
+  const double expect = pressure_hat(0.63 - phc, 1.0 / std::sqrt(1e5), t, 1.0, quasi_static_factor(0.3, t)).p_hat * k_n;
+  CHECK(evaluate(st, k_n, t).pressure == doctest::Approx(expect).epsilon(1e-14));
+  CHECK(evaluate(st, k_n, t).pressure < evaluate(st, k_n, off).pressure);  // a_qs(0.3) < a_qs
+  // fewer than three frictions cannot determine the law; "single" is not a mode of a_qs
+  CHECK_THROWS_AS(fit_pressure(synthetic(t, 0.0, 0.0, 7, {0.1, 1.0}), params{}, o), rheodem::domain_error);
+  o.a_qs = friction_law_fit::single;
+  CHECK_THROWS_AS(fit_pressure(s, params{}, o), rheodem::configuration_error);
 }
 
 TEST_CASE("chialvo fit: noisy synthetic data are recovered within their standard errors") {
@@ -215,13 +259,14 @@ TEST_CASE("chialvo fit: dem_sample converts a shear-scene state to the model's v
 namespace {
 
 // The committed medium-preset DEM states used for the default constants (docs/physics.md):
-// op_nu, op_kstar, models and rop_kt at e = 0.7, each (ν, μ_p, k*) once.
+// op_nu, op_kstar, models, rop_kt and op_mu at e = 0.7, each (ν, μ_p, k*) once.
 /// The training states of validation/medium: at e = 0.7 (the main calibration), or at every e
-/// with op_e.csv too (the restitution factor's), each sample carrying its e.
+/// with op_e.csv too (the restitution terms'), each sample carrying its e (and the DEM's relative
+/// standard error of p, which weights the restitution fit).
 std::vector<sample> committed_dem_samples(bool every_e = false) {
   std::vector<sample> out;
   std::set<std::tuple<double, double, double, double>> seen;
-  std::vector<const char*> files{"op_nu.csv", "op_kstar.csv", "models.csv", "rop_kt.csv"};
+  std::vector<const char*> files{"op_nu.csv", "op_kstar.csv", "models.csv", "rop_kt.csv", "op_mu.csv"};
   if (every_e) files.push_back("op_e.csv");
   for (const char* f : files)
     for (const auto& row : rheodem::testing::training_csv_rows(f)) {
@@ -229,7 +274,7 @@ std::vector<sample> committed_dem_samples(bool every_e = false) {
       if (!every_e && std::abs(e - 0.7) > 1e-12) continue;
       if (!seen.insert({row.at("nu"), row.at("mu"), row.at("kstar"), e}).second) continue;
       out.push_back(dem_sample(row.at("nu"), row.at("mu"), row.at("kstar"), row.at("p"), row.at("tau"),
-                               6.0 / std::numbers::pi, 1.0, 1.0, every_e ? e : 0.0));
+                               6.0 / std::numbers::pi, 1.0, 1.0, every_e ? e : 0.0, every_e ? row.at("p_err") : 0.0));
     }
   return out;
 }
@@ -238,24 +283,37 @@ std::vector<sample> committed_dem_samples(bool every_e = false) {
 
 TEST_CASE("chialvo fit: the default constants are the calibration on the committed DEM data") {
   // The defaults of chialvo::params were produced by this calibration (fit_closures --model
-  // chialvo on the same files); they are written with 4 significant digits, so the refit agrees
-  // to 5e-4 relative. A change of the data or of the fit shows up here.
+  // chialvo --a-qs law on the same files, started from the constants before them), written with
+  // 4 significant digits. Started from the defaults themselves the fit stops up to 0.2 % away
+  // (a_qs_0 rests on its bound 0), far inside the standard errors; doctest's epsilon(5e-4) is
+  // relative to 1 + |value|, so for these O(0.1–1) constants it is ≈ 6e-4 to 1e-3 absolute,
+  // which that allows. A change of the data or of the fit shows up here.
   const auto s = committed_dem_samples();
-  CHECK(s.size() == 50);
+  CHECK(s.size() == 71);
   const params d{};
-  const calibration c = calibrate(s, d, law_p(), law_mu());
+  pressure_fit_options o = law_p();
+  o.a_qs = friction_law_fit::law;
+  const calibration c = calibrate(s, d, o, law_mu());
   const std::map<std::string, double> defaults = {
       {"a_qs", d.a_qs}, {"a_int", d.a_int}, {"a_inertial", d.a_inertial}, {"phi_c_0", d.phi_c_0},
       {"phi_c_inf", d.phi_c_inf}, {"phi_c_mu_ref", d.phi_c_mu_ref}, {"mu_c_0", d.mu_c_0}, {"mu_c_inf", d.mu_c_inf},
-      {"mu_c_ref", d.mu_c_ref}, {"dmu", d.dmu}, {"I0", d.I0}};
+      {"mu_c_ref", d.mu_c_ref}, {"dmu", d.dmu}, {"I0", d.I0}, {"a_qs_mu_ref", d.a_qs_mu_ref}};
+  REQUIRE(c.pressure.values.size() == 8);
   for (const auto* rep : {&c.pressure, &c.friction})
     for (const auto& v : rep->values) {
       CAPTURE(v.name);
-      CHECK(v.value == doctest::Approx(defaults.at(v.name)).epsilon(5e-4));
+      if (v.name == "a_qs_0")  // on its bound 0 (its standard error is 0.016): absolutely
+        CHECK(std::abs(v.value - d.a_qs_0) < 1e-6);
+      else
+        CHECK(v.value == doctest::Approx(defaults.at(v.name)).epsilon(5e-4));
     }
   // the fit quality quoted in docs/physics.md (rms relative error of p̂ and of μ)
-  CHECK(c.pressure.rms_relative_error == doctest::Approx(0.1149).epsilon(0.01));
-  CHECK(c.friction.rms_relative_error == doctest::Approx(0.0236).epsilon(0.01));
+  CHECK(c.pressure.rms_relative_error == doctest::Approx(0.0864).epsilon(0.01));
+  CHECK(c.friction.rms_relative_error == doctest::Approx(0.0216).epsilon(0.01));
+  // without the law (one a_qs) the same states are fitted much worse: what the law buys
+  params one = d;
+  one.a_qs_mu_ref = 0.0;
+  CHECK(calibrate(s, one, law_p(), law_mu()).pressure.rms_relative_error == doctest::Approx(0.1457).epsilon(0.01));
 }
 
 TEST_CASE("chialvo restitution factor: 1 at the calibration's e, the kinetic-theory growth with beta = 1") {
@@ -289,7 +347,8 @@ TEST_CASE("chialvo fit_restitution: exact synthetic data give beta and mu_e back
         for (double ks : {1e4, 1e5, 1e6}) {
           sample x;
           x.nu = nu, x.mu_p = mu_p, x.e = e, x.gamma_hat = 1.0 / std::sqrt(ks);
-          x.p_hat = pressure_hat(nu - jamming_fraction(mu_p, t), x.gamma_hat, t, restitution_factor(e, mu_p, t)).p_hat;
+          x.p_hat = pressure_hat(nu - jamming_fraction(mu_p, t), x.gamma_hat, t, restitution_factor(e, mu_p, t),
+                                 quasi_static_factor(mu_p, t)).p_hat;
           x.friction = stress_ratio(mu_p, x.gamma_hat / std::sqrt(x.p_hat), t);
           s.push_back(x);
         }
@@ -308,19 +367,30 @@ TEST_CASE("chialvo fit_restitution: exact synthetic data give beta and mu_e back
 }
 
 TEST_CASE("chialvo fit: the default restitution constants are the calibration on the committed training states") {
-  // fit_closures --model chialvo --restitution on validation/medium's op_nu, op_kstar, models,
-  // rop_kt and op_e (e = 0.5, 0.7, 0.9): beta and mu_e written with 4 digits
-  // (the other constants from the main calibration, as the example does: from the 4-digit defaults
-  // themselves the poorly determined mu_e moves by 0.4 %, a hundredth of its standard error)
+  // fit_closures --model chialvo --a-qs law --jamming-shift on validation/medium's op_nu,
+  // op_kstar, models, rop_kt, op_mu and op_e (e = 0.5, 0.7, 0.9): beta, mu_e and the slope s of
+  // φ_c(μ_p, e), weighted by the DEM's p_err and a model scatter, written with 4 digits (the other
+  // constants from the main calibration, as the example does, but here from the 4-digit defaults).
+  // mu_e is barely determined (8 ± 21): that start moves it by 1.8 %, a thousandth of its standard
+  // error, so it is checked to 3 %.
   const auto s = committed_dem_samples(true);
-  CHECK(s.size() == 83);
+  CHECK(s.size() == 112);
   const params d{};
-  const calibration c = calibrate(committed_dem_samples(), d, law_p(), law_mu());
-  const fit_report r = fit_restitution(s, c.fitted);
+  pressure_fit_options o = law_p();
+  o.a_qs = friction_law_fit::law;
+  const calibration c = calibrate(committed_dem_samples(), d, o, law_mu());
+  restitution_fit_options ro;
+  ro.jamming_slope = true;
+  ro.weighted = true;
+  const fit_report r = fit_restitution(s, c.fitted, ro);
+  REQUIRE(r.values.size() == 3);
   CHECK(r.values[0].value == doctest::Approx(d.restitution_exponent).epsilon(5e-4));
-  CHECK(r.values[1].value == doctest::Approx(d.restitution_mu_ref).epsilon(5e-4));
+  CHECK(r.values[1].value == doctest::Approx(d.restitution_mu_ref).epsilon(3e-2));
+  CHECK(r.values[2].value == doctest::Approx(d.phi_c_restitution_slope).epsilon(5e-4));
+  CHECK(r.rms_relative_error == doctest::Approx(0.1308).epsilon(0.01));
   MESSAGE("beta = " << r.values[0].value << " +- " << r.values[0].std_error << ", mu_e = " << r.values[1].value
-                    << " +- " << r.values[1].std_error << ", rms relative error of p " << r.rms_relative_error);
+                    << " +- " << r.values[1].std_error << ", s = " << r.values[2].value << ", rms relative error of p "
+                    << r.rms_relative_error);
 }
 
 namespace {
@@ -359,7 +429,8 @@ std::vector<sample> restitution_samples(const params& t, double sigma_dem, doubl
           x.nu = nu, x.mu_p = mu_p, x.e = e, x.gamma_hat = 1.0 / std::sqrt(ks);
           x.p_rel_err = sigma_dem * (1.0 + static_cast<double>(out.size() % 3)) / 2.0;
           const double sd = std::sqrt(x.p_rel_err * x.p_rel_err + sigma_model * sigma_model);
-          x.p_hat = pressure_hat(nu - jamming_fraction(mu_p, e, t), x.gamma_hat, t, restitution_factor(e, mu_p, t)).p_hat *
+          x.p_hat = pressure_hat(nu - jamming_fraction(mu_p, e, t), x.gamma_hat, t, restitution_factor(e, mu_p, t),
+                                 quasi_static_factor(mu_p, t)).p_hat *
                     std::exp(sd * rng.normal(c++));
           x.friction = stress_ratio(mu_p, x.gamma_hat / std::sqrt(x.p_hat), t);
           out.push_back(x);
@@ -385,8 +456,8 @@ restitution_fit_options joint(bool weighted) {
 }  // namespace
 
 TEST_CASE("chialvo e-dependent jamming point: the old model where the shift vanishes") {
-  params p;  // the defaults: no shift
-  CHECK(p.phi_c_restitution_slope == 0.0);
+  params p;  // the defaults without their shift
+  p.phi_c_restitution_slope = 0.0;
   for (double e : {0.3, 0.7, 0.95}) CHECK(jamming_fraction(0.4, e, p) == jamming_fraction(0.4, p));
   params q = p;
   q.phi_c_restitution_slope = 0.02;

@@ -69,7 +69,7 @@ std::map<std::string, double> values_of(params p) {
 std::vector<sample> committed_training_states() {
   std::vector<sample> out;
   std::set<std::tuple<double, double, double, double>> seen;
-  for (const char* f : {"op_nu.csv", "op_kstar.csv", "op_e.csv", "models.csv", "rop_kt.csv"})
+  for (const char* f : {"op_nu.csv", "op_kstar.csv", "op_e.csv", "models.csv", "rop_kt.csv", "op_mu.csv"})
     for (const auto& row : rheodem::testing::training_csv_rows(f)) {
       if (!seen.insert({row.at("nu"), row.at("mu"), row.at("kstar"), row.at("e")}).second) continue;
       out.push_back({row.at("nu"), row.at("mu"), row.at("kstar"), row.at("e"), row.at("op"), row.at("op_err")});
@@ -141,7 +141,7 @@ TEST_CASE("op closure: limits — 0 in the dilute limit and without friction, be
           prev = rho;
         }
         // the rise ends at the Chialvo closure's jamming point
-        const double phi_c = rheodem::closure::chialvo::jamming_fraction(mu, p.jamming);
+        const double phi_c = rheodem::closure::chialvo::jamming_fraction(mu, e, p.jamming);  // φ_c(μ_p, e)
         CHECK(order_parameter(phi_c, mu, ks, e, p) == rho_max);
         CHECK(order_parameter(phi_c - 0.05, mu, ks, e, p) < rho_max);
       }
@@ -211,16 +211,17 @@ TEST_CASE("op closure: bad input throws a domain_error naming the parameter") {
 }
 
 TEST_CASE("op closure: the default constants are the calibration on the committed training states") {
-  // fit_closures --model op-closure on validation/medium's op_nu, op_kstar, op_e, models, rop_kt
-  // (the training states; heldout.csv is never fitted). The defaults are written with 4
-  // significant digits; the refit must agree within half a unit of the last printed digit.
+  // fit_closures --model op-closure on validation/medium's op_nu, op_kstar, op_e, models, rop_kt,
+  // op_mu (the training states; heldout.csv is never fitted), with the Chialvo closure's
+  // φ_c(μ_p, e). The defaults are written with 5 significant digits (4 moved ρ by 0.2 % on a
+  // training state); the refit must agree within half a unit of the last printed digit.
   const auto s = committed_training_states();
-  CHECK(s.size() == 83);
+  CHECK(s.size() == 112);
   const fit_report r = fit(s);
   const std::map<std::string, std::string> printed = {
-      {"plateau_mu_ref", "0.3686"}, {"plateau_friction_exponent", "1.013"}, {"plateau_kstar_exponent", "0.1765"},
-      {"width", "0.02991"}, {"width_kstar_exponent", "0.2617"}, {"width_restitution", "1.834"},
-      {"width_friction_exponent", "0.4139"}, {"rise_exponent", "2.108"}};
+      {"plateau_mu_ref", "0.32596"}, {"plateau_friction_exponent", "1.2557"}, {"plateau_kstar_exponent", "0.17373"},
+      {"width", "0.026927"}, {"width_kstar_exponent", "0.26530"}, {"width_restitution", "1.6796"},
+      {"width_friction_exponent", "0.42025"}, {"rise_exponent", "2.0095"}};
   const auto defaults = values_of(params{});
   for (const auto& [name, v] : values_of(r)) {
     CAPTURE(name);
@@ -228,6 +229,6 @@ TEST_CASE("op closure: the default constants are the calibration on the committe
     CHECK(defaults.at(name) == std::stod(printed.at(name)));
   }
   // the fit quality quoted in docs/validation.md §9
-  CHECK(r.model_scatter == doctest::Approx(0.2013).epsilon(0.005));
-  CHECK(r.median_relative_error == doctest::Approx(0.0831).epsilon(0.01));
+  CHECK(r.model_scatter == doctest::Approx(0.2120).epsilon(0.005));
+  CHECK(r.median_relative_error == doctest::Approx(0.1198).epsilon(0.01));
 }

@@ -159,7 +159,7 @@ def test_mu_i():
 
 def test_chialvo():
     p = rheodem.ChialvoParams(phi_c_override=0.6)
-    assert p.phi_c_override == 0.6 and p.a_qs == pytest.approx(0.1598)
+    assert p.phi_c_override == 0.6 and p.a_qs == pytest.approx(0.1858)
     with pytest.raises(TypeError, match="no field"):
         rheodem.ChialvoParams(nonsense=1.0)
     assert rheodem.chialvo_jamming_fraction(0.5, params=p) == 0.6
@@ -169,6 +169,14 @@ def test_chialvo():
     # the blend is continuous at delta_phi = 0
     ph = rheodem.chialvo_pressure_hat(np.array([-1e-9, 0.0, 1e-9]), 1e-3)
     assert np.allclose(ph["p_hat"], ph["p_hat"][1], rtol=1e-3)
+    # the friction law of a_qs: a_qs(mu_p) = a_qs + (a_qs_0 - a_qs) exp(-mu_p/a_qs_mu_ref) in the
+    # quasi-static asymptote (gamma_hat -> 0), as chialvo_evaluate applies it
+    d = rheodem.ChialvoParams()
+    a = d.a_qs + (d.a_qs_0 - d.a_qs) * np.exp(-0.3 / d.a_qs_mu_ref)
+    assert rheodem.chialvo_pressure_hat(0.01, 1e-14, mu_p=0.3)["p_hat"] == pytest.approx(a * 0.01 ** (2 / 3), rel=1e-5)
+    assert rheodem.chialvo_pressure_hat(0.01, 1e-14)["p_hat"] == pytest.approx(d.a_qs * 0.01 ** (2 / 3), rel=1e-5)
+    with pytest.raises(rheodem.DomainError, match="mu_p"):
+        rheodem.chialvo_pressure_hat(0.01, 1e-3, mu_p=-1.0)
     r = rheodem.chialvo_evaluate_kstar(np.array([0.5, 0.6, 0.64]), 1e5, gdot=1.0)
     assert np.all(np.diff(r["pressure"]) > 0)
     assert np.allclose(r["shear_stress"], r["friction"] * r["pressure"], rtol=1e-12)

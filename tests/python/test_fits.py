@@ -158,6 +158,7 @@ def test_op_fits_match_the_example(examples_dir):
     (["--mu-exponent", "--nu-max", "0.61"], dict(mu_exponent=True, nu_max=0.61)),
     (["--phi-c", "fixed", "--mu-c", "end-points"], dict(phi_c="fixed", mu_c="end-points")),
     (["--rho-s", "2", "--d", "1.5", "--gdot", "0.5"], dict(rho_s=2.0, d=1.5, gdot=0.5)),
+    (["--a-qs", "law"], dict(a_qs="law")),
 ])
 def test_chialvo_calibrate_matches_the_example(examples_dir, flags, options):
     out = run_fit_closures(examples_dir, "--model", "chialvo", "--csv", ",".join(map(str, CHIALVO_FILES)), *flags)
@@ -251,36 +252,45 @@ def test_mu_i_fit_recovers_known_constants_and_matches_fit_closures(examples_dir
 
 
 def test_chialvo_restitution_matches_the_example(examples_dir):
-    # --restitution: the restitution factor fitted on the training states at every e (op_e adds
-    # e = 0.5 and 0.9); the library's defaults are this fit (tests/closure/test_chialvo_fit.cpp)
+    # --restitution: the restitution factor alone fitted on the training states at every e (op_e
+    # adds e = 0.5 and 0.9) of the four studies of the calibration before 2026-12-21, from the
+    # present defaults' main constants (fit_closures keeps the start's a_qs law: --a-qs fixed);
+    # the Python binding gives the example's report to the bit
     files = list(CHIALVO_FILES) + [MEDIUM / "op_e.csv"]
     out = run_fit_closures(examples_dir, "--model", "chialvo", "--csv", ",".join(map(str, files)), "--restitution")
     assert out.returncode == 0, out.stderr
     want = json.loads(out.stdout)
     got = rheodem.fit_closures([rheodem.read_csv(f) for f in files], model="chialvo", restitution=True)
     assert got == want
+    assert got["restitution_samples"] == 83
     beta = {v["name"]: v["value"] for v in got["restitution_fit"]["values"]}
-    assert beta["restitution_exponent"] == pytest.approx(rheodem.ChialvoParams().restitution_exponent, rel=5e-4)
+    assert 0.0 < beta["restitution_exponent"] < 1.0  # a kinetic-theory-like growth, weaker than 1/(1 - e)
     assert got["errors_all_e_fitted"]["p_rms_relative"] < got["errors_all_e_without_restitution"]["p_rms_relative"]
 
 
 def test_chialvo_jamming_shift_matches_the_example(examples_dir):
-    # --jamming-shift: beta, mu_e and the slope of phi_c(mu_p, e) on the training states at every e,
-    # weighted by the CSVs' p_err; the numbers of docs/physics.md (not the defaults: the variant did
-    # not predict the held-out states better overall, docs/validation.md section 9)
-    files = list(CHIALVO_FILES) + [MEDIUM / "op_e.csv"]
-    out = run_fit_closures(examples_dir, "--model", "chialvo", "--csv", ",".join(map(str, files)), "--jamming-shift")
+    # --a-qs law --jamming-shift: the calibration of the defaults (docs/physics.md): the main
+    # constants with the friction law of a_qs on the e = 0.7 states, then beta, mu_e and the slope
+    # of phi_c(mu_p, e) on the training states at every e, weighted by the CSVs' p_err
+    files = list(CHIALVO_FILES) + [MEDIUM / "op_mu.csv", MEDIUM / "op_e.csv"]
+    flags = ["--a-qs", "law", "--jamming-shift"]
+    out = run_fit_closures(examples_dir, "--model", "chialvo", "--csv", ",".join(map(str, files)), *flags)
     assert out.returncode == 0, out.stderr
     want = json.loads(out.stdout)
-    got = rheodem.fit_closures([rheodem.read_csv(f) for f in files], model="chialvo", jamming_shift=True)
+    got = rheodem.fit_closures([rheodem.read_csv(f) for f in files], model="chialvo", a_qs="law", jamming_shift=True)
     assert got == want
     fit = got["restitution_fit"]
-    assert fit["weighted"] is True and got["restitution_samples"] == 83
+    assert fit["weighted"] is True and got["restitution_samples"] == 112
     v = {x["name"]: (x["value"], x["std_error"]) for x in fit["values"]}
-    assert v["phi_c_restitution_slope"][0] == pytest.approx(0.01671, rel=1e-3)
-    assert v["phi_c_restitution_slope"][1] == pytest.approx(0.00334, rel=1e-2)
-    assert v["restitution_exponent"][0] == pytest.approx(0.4873, rel=1e-3)
-    assert fit["model_scatter"] == pytest.approx(0.155, rel=1e-2)
+    # The defaults were made by this fit started from the constants before them; started from the
+    # defaults themselves it stops up to 0.3 % away (a_qs_0 rests on its bound 0, and mu_e = 8 ± 21
+    # leaves a flat direction), a small fraction of every standard error: hence rel=5e-3.
+    d = rheodem.ChialvoParams()
+    assert v["phi_c_restitution_slope"][0] == pytest.approx(d.phi_c_restitution_slope, rel=5e-3)
+    assert v["phi_c_restitution_slope"][1] == pytest.approx(0.0015, rel=2e-2)
+    assert v["restitution_exponent"][0] == pytest.approx(d.restitution_exponent, rel=5e-3)
+    assert fit["model_scatter"] == pytest.approx(0.1325, rel=1e-2)
+    assert got["params"]["a_qs_mu_ref"] == pytest.approx(d.a_qs_mu_ref, rel=5e-3)
     assert got["params"]["phi_c_restitution_slope"] == v["phi_c_restitution_slope"][0]
     assert got["errors_all_e_fitted"]["p_rms_relative"] < got["errors_all_e_without_restitution"]["p_rms_relative"]
 

@@ -127,13 +127,16 @@ def csv_inputs(examples_dir, tmp_path):
         paths[name] = tmp_path / f"{name}.csv"
         paths[name].write_text(header + "\n" + "".join(",".join(repr(v) for v in r) + "\n" for r in data))
     # chialvo_e: the chialvo states (at e = 0.7) and inertial ones at e = 0.5 and 0.9, with an e
-    # column and a p_err (2 %) that weights --jamming-shift
+    # column and a p_err (2 %) that weights --jamming-shift; made with a friction fade of the
+    # restitution factor that two frictions determine (mu_e = 0.5) and no phi_c shift, so that
+    # --restitution has a finite optimum (the defaults' mu_e = 8 is no fade at mu_p <= 0.5)
     che = [r + [0.7, 0.02 * r[3]] for r in ch]
     for e in (0.5, 0.9):
         for mu in (0.1, 0.5):
             for nu in (0.45, 0.50, 0.55):
                 p = subprocess.run([str(ct), "--model", "chialvo", "--nu", str(nu), "--mu", str(mu), "--e", str(e),
-                                    "--kstar", "1e5", "--json"], capture_output=True, text=True, timeout=30)
+                                    "--kstar", "1e5", "--restitution-mu-ref", "0.5", "--phi-c-slope", "0", "--json"],
+                                   capture_output=True, text=True, timeout=30)
                 out = json.loads(p.stdout)
                 f = 1 + 0.05 * math.cos(len(che))
                 che.append([nu, mu, 1e5, out["pressure"] * f, out["shear_stress"] / f, e, 0.02 * out["pressure"] * f])

@@ -8,7 +8,8 @@
 //    orders of magnitude across the regimes and the DEM error is relative (≈ multiplicative).
 //    Free: a_qs, a_int, a_inertial (fitted as logarithms, so they stay positive); optionally the
 //    three exponents; optionally φ_c: one value (samples of one μ_p), the end points of
-//    φ_c(μ_p) = φ_c∞ + (φ_c0 − φ_c∞) exp(−μ_p/μ_ref), or all three of them.
+//    φ_c(μ_p) = φ_c∞ + (φ_c0 − φ_c∞) exp(−μ_p/μ_ref), or all three of them; optionally the
+//    friction law of a_qs (a_qs_0 and a_qs_mu_ref; a_qs is then its μ_p → ∞ value).
 //  - stress ratio: minimise Σ [μ_model(μ_p, I) − μ_DEM]², I = γ̂/√p̂_DEM (= |γ̇| d/√(p/ρ_s)).
 //    Free: dmu, I0 (as ln I0), the μ_c(μ_p) law chosen the same way as φ_c, optionally the
 //    exponent of (I0/I).
@@ -94,6 +95,9 @@ struct pressure_fit_options {
   bool prefactors = true;  ///< a_qs, a_int, a_inertial
   bool exponents = false;  ///< exp_qs, exp_int, exp_inertial
   friction_law_fit phi_c = friction_law_fit::fixed;
+  /// a_qs(μ_p): fixed (the start's law, or none), end_points (a_qs_0; a_qs_mu_ref kept, > 0) or
+  /// law (a_qs_0 and a_qs_mu_ref; from a_qs_0 = a_qs/2, a_qs_mu_ref = 0.3 when the start has none)
+  friction_law_fit a_qs = friction_law_fit::fixed;
   int max_iterations = 200;
   double tolerance = 1e-13;  ///< relative step size at which the iteration stops
 };
@@ -125,7 +129,7 @@ namespace fit_detail {
 
 enum class slot {
   a_qs, a_int, a_inertial, exp_qs, exp_int, exp_inertial,
-  phi_c_single, phi_c_0, phi_c_inf, phi_c_ref,
+  phi_c_single, phi_c_0, phi_c_inf, phi_c_ref, a_qs_0, a_qs_ref,
   mu_c_single, mu_c_0, mu_c_inf, mu_c_ref, dmu, I0, mu_exponent,
   restitution_exponent, restitution_mu_ref, phi_c_restitution_slope
 };
@@ -142,6 +146,8 @@ inline const char* slot_name(slot s) noexcept {
     case slot::phi_c_0: return "phi_c_0";
     case slot::phi_c_inf: return "phi_c_inf";
     case slot::phi_c_ref: return "phi_c_mu_ref";
+    case slot::a_qs_0: return "a_qs_0";
+    case slot::a_qs_ref: return "a_qs_mu_ref";
     case slot::mu_c_single: return "mu_c";
     case slot::mu_c_0: return "mu_c_0";
     case slot::mu_c_inf: return "mu_c_inf";
@@ -158,7 +164,7 @@ inline const char* slot_name(slot s) noexcept {
 
 /// Positive scale parameters are fitted as logarithms.
 inline bool is_log(slot s) noexcept {
-  return s == slot::a_qs || s == slot::a_int || s == slot::a_inertial || s == slot::phi_c_ref ||
+  return s == slot::a_qs || s == slot::a_int || s == slot::a_inertial || s == slot::phi_c_ref || s == slot::a_qs_ref ||
          s == slot::mu_c_ref || s == slot::I0 || s == slot::restitution_mu_ref;
 }
 
@@ -174,6 +180,8 @@ inline double& field(params& p, slot s) noexcept {
     case slot::phi_c_0: return p.phi_c_0;
     case slot::phi_c_inf: return p.phi_c_inf;
     case slot::phi_c_ref: return p.phi_c_mu_ref;
+    case slot::a_qs_0: return p.a_qs_0;
+    case slot::a_qs_ref: return p.a_qs_mu_ref;
     case slot::mu_c_single: return p.mu_c_0;  // written to both ends by set()
     case slot::mu_c_0: return p.mu_c_0;
     case slot::mu_c_inf: return p.mu_c_inf;
@@ -345,11 +353,27 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
   if (opt.exponents) fit_detail::append(slots, {slot::exp_qs, slot::exp_int, slot::exp_inertial});
   fit_detail::add_law(slots, opt.phi_c, samples, slot::phi_c_single, slot::phi_c_0, slot::phi_c_inf, slot::phi_c_ref,
                       "phi_c");
+  if (opt.a_qs == friction_law_fit::single)
+    throw configuration_error("pressure_fit_options::a_qs = single: must be fixed, end_points or law (a_qs itself is one value)");
+  if (opt.a_qs != friction_law_fit::fixed) {  // a_qs_0 (and a_qs_mu_ref); a_qs is then the μ_p → ∞ value
+    const bool law = opt.a_qs == friction_law_fit::law;
+    const double distinct = static_cast<double>(fit_detail::distinct_frictions(samples));
+    if (distinct < (law ? 3.0 : 2.0))
+      throw domain_error(law ? "distinct mu_p in the samples (a_qs law)" : "distinct mu_p in the samples (a_qs end points)",
+                         distinct, law ? ">= 3" : ">= 2");
+    slots.push_back(slot::a_qs_0);
+    if (law) slots.push_back(slot::a_qs_ref);
+  }
   fit_detail::require_samples(samples, slots.size(), false);
   rheodem::detail::require_positive("max_iterations", opt.max_iterations);
   params p0 = start;
   if (opt.phi_c == friction_law_fit::single) p0.phi_c_override = jamming_fraction(samples[0].mu_p, start);
   if (opt.phi_c == friction_law_fit::end_points || opt.phi_c == friction_law_fit::law) p0.phi_c_override = 0.0;
+  if (opt.a_qs == friction_law_fit::law && p0.a_qs_mu_ref == 0.0) {
+    p0.a_qs_0 = 0.5 * p0.a_qs;
+    p0.a_qs_mu_ref = 0.3;
+  }
+  if (opt.a_qs == friction_law_fit::end_points) rheodem::detail::require_positive("a_qs_mu_ref (a_qs end points)", p0.a_qs_mu_ref);
   for (slot s : slots)
     if (fit_detail::is_log(s)) rheodem::detail::require_positive(fit_detail::slot_name(s), fit_detail::field(p0, s));
 
@@ -359,6 +383,7 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
     fit_detail::set(p, slots, x);
     if (!(p.phi_c_mu_ref > 0.0) || !(p.exp_qs > 0.0) || !(p.exp_int > 0.0) || !(p.exp_inertial > 0.0)) return false;
     if (opt.phi_c == friction_law_fit::single && !(p.phi_c_override > 0.0)) return false;  // else the law would apply
+    if (!(p.a_qs_0 >= 0.0)) return false;
     for (Eigen::Index i = 0; i < n; ++i) {
       const sample& s = samples[static_cast<std::size_t>(i)];
       double d0 = 0, dinf = 0, dref = 0;
@@ -369,8 +394,11 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
       const double pint = p.a_int * std::pow(s.gamma_hat, p.exp_int);
       // ∂ln p̂ / ∂(each model quantity); ∂/∂φ_c is chained to the φ_c slots below
       double w_qs = 0, w_int = 1, w_in = 0, d_eqs = 0, d_eint = lg, d_ein = 0, d_phic = 0, model = pint;
+      // a_qs(μ_p) = qf a_qs, qf = 1 + (a_qs_0/a_qs − 1) E: ∂ln p̂_qs/∂(ln a_qs, a_qs_0, ln μ_ref) below
+      const double E = p.a_qs_mu_ref > 0.0 ? std::exp(-s.mu_p / p.a_qs_mu_ref) : 0.0;
+      const double qf = quasi_static_factor(s.mu_p, p);
       if (dphi > 0.0) {
-        const double pqs = p.a_qs * std::pow(dphi, p.exp_qs);
+        const double pqs = qf * p.a_qs * std::pow(dphi, p.exp_qs);
         model = pqs + pint;
         w_qs = pqs / model;
         w_int = pint / model;
@@ -392,7 +420,9 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
       for (std::size_t k = 0; k < slots.size(); ++k) {
         double v = 0;
         switch (slots[k]) {
-          case slot::a_qs: v = w_qs; break;
+          case slot::a_qs: v = w_qs * (1.0 - E) / qf; break;
+          case slot::a_qs_0: v = w_qs * E / (qf * p.a_qs); break;
+          case slot::a_qs_ref: v = w_qs * (p.a_qs_0 - p.a_qs) * E * (s.mu_p / p.a_qs_mu_ref) / (qf * p.a_qs); break;
           case slot::a_int: v = w_int; break;
           case slot::a_inertial: v = w_in; break;
           case slot::exp_qs: v = d_eqs; break;
@@ -531,7 +561,8 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
       const double phi_c = sample_jamming_fraction(s, p);
       const double dphi = s.nu - phi_c;
       const double F = sample_restitution_factor(s, p);
-      const pressure_parts ph = pressure_hat(dphi, s.gamma_hat, p, F);
+      const double qf = quasi_static_factor(s.mu_p, p);
+      const pressure_parts ph = pressure_hat(dphi, s.gamma_hat, p, F, qf);
       if (!(ph.p_hat > 0.0)) return false;
       r(i) = std::log(ph.p_hat) - std::log(s.p_hat);
       // ∂ln p̂/∂ln F = w_in = p̂/p̂_I below jamming; ∂ln p̂/∂φ_c as in fit_pressure
@@ -541,7 +572,7 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
         w_in = ph.p_hat / pin;
         d_phic = -w_in * p.exp_inertial / (-dphi);
       } else if (dphi > 0.0) {
-        d_phic = -(p.a_qs * std::pow(dphi, p.exp_qs) / ph.p_hat) * p.exp_qs / dphi;
+        d_phic = -(qf * p.a_qs * std::pow(dphi, p.exp_qs) / ph.p_hat) * p.exp_qs / dphi;
       }
       for (Eigen::Index k = 0; k < m; ++k) {
         double v = 0;

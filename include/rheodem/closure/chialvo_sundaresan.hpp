@@ -8,7 +8,7 @@
 // 0 < n < 2) is a particle-softness effect controlled by γ̂ = γ̇ √(ρ_s d³/k_n) = 1/√k*.
 //
 // Variables: p̂ = p d/k_n, γ̂ = |γ̇| √(ρ_s d³/k_n), Δφ = ν − φ_c(μ_p). Asymptotes
-//   quasi-static  (Δφ > 0, γ̂ → 0):  p̂_qs  = a_qs Δφ^{2/3}
+//   quasi-static  (Δφ > 0, γ̂ → 0):  p̂_qs  = a_qs(μ_p) Δφ^{2/3}
 //   intermediate  (Δφ = 0):          p̂_int = a_int γ̂^{1/2}          (friction-independent)
 //   inertial      (Δφ < 0, γ̂ → 0):  p̂_I   = a_I γ̂² |Δφ|^{−2}        (Bagnold)
 // blended as  p̂ = p̂_qs + p̂_int (Δφ ≥ 0)  and  p̂ = (1/p̂_I + 1/p̂_int)^{−1} (Δφ < 0),
@@ -24,11 +24,12 @@
 //    additive blend above φ_c and the harmonic one below, p̂_I = b² γ̂²/Δφ² (a_I = b²), and a
 //    μ(I) law with exponent m = 3/2. That code reads every constant from a case dictionary, so
 //    no published value of a_qs, a_int, b, φ_c or the friction constants was found.
-//  - calibrated here (defaults below), on the project's DEM by chialvo_fit.hpp: a_qs, a_int, a_I,
-//    φ_c(μ_p) (φ_c0, φ_c∞, μ_ref), μ_c(μ_p) (μ_c0, μ_c∞, μ_ref), dmu, I0, with m = 1 kept.
-//    They describe this project's linear spring–dashpot spheres with e = 0.7; the paper's own
-//    values may differ. The form of φ_c(μ_p) and μ_c(μ_p) (exponential in μ_p) is ours, and so
-//    are the restitution factor and the optional e-shift of φ_c (params).
+//  - calibrated here (defaults below), on the project's DEM by chialvo_fit.hpp: a_qs(μ_p), a_int,
+//    a_I, φ_c(μ_p) (φ_c0, φ_c∞, μ_ref), μ_c(μ_p) (μ_c0, μ_c∞, μ_ref), dmu, I0, with m = 1 kept, at
+//    e = 0.7; then the restitution terms at e = 0.5–0.9. They describe this project's linear
+//    spring–dashpot spheres; the paper's own values may differ. The form of φ_c(μ_p), μ_c(μ_p)
+//    and a_qs(μ_p) (exponential in μ_p) is ours, and so are the restitution factor and the e-shift
+//    of φ_c (params).
 // Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
@@ -42,36 +43,44 @@
 namespace rheodem::closure::chialvo {
 
 struct params {
-  // Defaults: calibrated on the project's DEM (validation/medium: op_nu, op_kstar, models, rop_kt
-  // at e = 0.7; 50 states, ν = 0.45–0.62, μ_p = 0.1/0.5/1.0, k* = 1e4–1e7) by chialvo_fit.hpp;
-  // standard errors in docs/physics.md. The exponents are the model's (see the header comment).
+  // Defaults: calibrated on the project's DEM (validation/medium, 2026-12-21) by chialvo_fit.hpp
+  // — the pressure and the stress ratio on the 71 training states at e = 0.7 (op_nu, op_kstar,
+  // models, rop_kt, op_mu: ν = 0.45–0.62, μ_p = 0.05–1.0, k* = 1e4–1e7), then the restitution
+  // terms on the 112 at e = 0.5–0.9 (+ op_e): fit_closures --model chialvo --a-qs law
+  // --jamming-shift. Standard errors in docs/physics.md. The exponents are the model's (see the
+  // header comment).
   // Jamming point φ_c(μ_p) = φ_c∞ + (φ_c0 − φ_c∞) exp(−μ_p/μ_ref), or phi_c_override if > 0.
-  double phi_c_0 = 0.6336;
-  double phi_c_inf = 0.5733;
-  double phi_c_mu_ref = 0.3665;
+  double phi_c_0 = 0.6272;
+  double phi_c_inf = 0.5718;
+  double phi_c_mu_ref = 0.3955;
   double phi_c_override = 0.0;
   // Pressure asymptotes.
-  double a_qs = 0.1598, exp_qs = 2.0 / 3.0;
-  double a_int = 0.07018, exp_int = 0.5;
-  double a_inertial = 0.02486, exp_inertial = 2.0;
+  double a_qs = 0.1858, exp_qs = 2.0 / 3.0;
+  // Friction dependence of the quasi-static prefactor (ours): a_qs(μ_p) = a_qs + (a_qs_0 − a_qs)
+  // exp(−μ_p/a_qs_mu_ref), so a_qs is the μ_p → ∞ value; a_qs_mu_ref = 0: a_qs for every μ_p.
+  // Fitted per friction, our DEM's prefactor rises fourfold from μ_p = 0.1 to 1.0. The fit puts
+  // a_qs_0 on its bound 0 (± 0.016): no training state below μ_p = 0.1 is quasi-static, so the
+  // frictionless end is an extrapolation.
+  double a_qs_0 = 0.0, a_qs_mu_ref = 0.3196;
+  double a_int = 0.05987, exp_int = 0.5;
+  double a_inertial = 0.02229, exp_inertial = 2.0;
   // Stress ratio μ = μ_c(μ_p) + dmu/(1 + (I0/I)^mu_exponent), μ_c(μ_p) = μ_c∞ + (μ_c0 − μ_c∞)
   // exp(−μ_p/μ_ref). mu_exponent = 1 is the Jop form; the Chialvo et al. implementation cited in
   // docs/physics.md uses 3/2 (our DEM gives 1.40 ± 0.09 when it is fitted, with no gain in τ).
-  double mu_c_0 = 0.1678, mu_c_inf = 0.3855, mu_c_ref = 0.2107;
-  double dmu = 0.5768, I0 = 0.6970, mu_exponent = 1.0;
+  double mu_c_0 = 0.1655, mu_c_inf = 0.3828, mu_c_ref = 0.2004;
+  double dmu = 0.5640, I0 = 0.6564, mu_exponent = 1.0;
   // Restitution (ours: the paper's model has no e). The inertial asymptote is scaled by
   //   F(e, μ_p) = ((1 − e)/(1 − e_ref))^(−β exp(−μ_p/μ_e)),
   // the kinetic-theory growth of a collisional pressure as the grains get elastic (p ∝ 1/(1 − e)
   // for smooth spheres: β = 1), fading as the tangential dissipation of rough grains takes over
-  // (μ_e). F = 1 at e = e_ref, the restitution of the calibration above; β = 0 switches it off.
-  // β and μ_e: fit_restitution (chialvo_fit.hpp) on the training states at e ≠ e_ref.
-  double e_ref = 0.7, restitution_exponent = 0.3451, restitution_mu_ref = 1.130;  // ± 0.088, ± 0.93
+  // (μ_e; the fit leaves it undetermined, 8 ± 21: no fade within μ_p ≤ 1). F = 1 at e = e_ref, the
+  // restitution of the calibration above; β = 0 switches it off.
+  double e_ref = 0.7, restitution_exponent = 0.3419, restitution_mu_ref = 8.036;  // ± 0.058, ± 21
   // Restitution-dependent jamming point (ours): φ_c(μ_p, e) = φ_c(μ_p) + s (e − e_ref), s =
   // phi_c_restitution_slope, on the law or the override — elastic grains jam denser if s > 0.
-  // Linear, not in ln(1 − e), so that φ_c stays finite as e → 1. 0 (off) by default: calibrated
-  // with β and μ_e by fit_restitution (jamming_slope), it did not predict the held-out states
-  // better overall (docs/validation.md §9), so the default stays the factor alone.
-  double phi_c_restitution_slope = 0.0;
+  // Linear, not in ln(1 − e), so that φ_c stays finite as e → 1. Fitted with β and μ_e by
+  // fit_restitution (jamming_slope, weighted): s = 0.0081 ± 0.0015; 0 switches it off.
+  double phi_c_restitution_slope = 0.008116;
   double strain_rate_floor = 1e-12;
 };
 
@@ -136,15 +145,26 @@ inline double restitution_factor(double e, double mu_p, const params& p = {}) {
   return std::pow((1.0 - e) / (1.0 - p.e_ref), -p.restitution_exponent * std::exp(-mu_p / p.restitution_mu_ref));
 }
 
+/// a_qs(μ_p)/a_qs, the factor of the quasi-static asymptote (params: a_qs_0, a_qs_mu_ref); 1 when
+/// a_qs_mu_ref = 0.
+inline double quasi_static_factor(double mu_p, const params& p = {}) {
+  if (p.a_qs_mu_ref == 0.0) return 1.0;
+  rheodem::detail::require_positive("a_qs_mu_ref", p.a_qs_mu_ref);
+  rheodem::detail::require_non_negative("a_qs_0", p.a_qs_0);
+  rheodem::detail::require_positive("a_qs", p.a_qs);
+  rheodem::detail::require_non_negative("mu_p", mu_p);
+  return 1.0 + (p.a_qs_0 / p.a_qs - 1.0) * std::exp(-mu_p / p.a_qs_mu_ref);
+}
+
 struct pressure_parts {
   double p_hat;       ///< blended p d/k_n
   regime dominant;    ///< asymptote that carries most of p̂
 };
 
 /// Blended dimensionless pressure p̂(Δφ, γ̂); inertial_factor scales the inertial asymptote
-/// (restitution_factor).
+/// (restitution_factor), qs_factor the quasi-static one (quasi_static_factor).
 inline pressure_parts pressure_hat(double delta_phi, double gamma_hat, const params& p = {},
-                                   double inertial_factor = 1.0) {
+                                   double inertial_factor = 1.0, double qs_factor = 1.0) {
   rheodem::detail::require_finite("delta_phi", delta_phi);
   rheodem::detail::require_non_negative("gamma_hat", gamma_hat);
   rheodem::detail::require_positive("a_qs", p.a_qs);
@@ -152,7 +172,7 @@ inline pressure_parts pressure_hat(double delta_phi, double gamma_hat, const par
   rheodem::detail::require_positive("a_inertial", p.a_inertial);
   const double p_int = p.a_int * std::pow(gamma_hat, p.exp_int);
   if (delta_phi >= 0.0) {
-    const double p_qs = p.a_qs * std::pow(delta_phi, p.exp_qs);
+    const double p_qs = qs_factor * p.a_qs * std::pow(delta_phi, p.exp_qs);
     return {p_qs + p_int, p_qs >= p_int ? regime::quasi_static : regime::intermediate};
   }
   const double p_in = inertial_factor * p.a_inertial * gamma_hat * gamma_hat * std::pow(-delta_phi, -p.exp_inertial);
@@ -178,7 +198,8 @@ inline response evaluate(const lazy::type<flow_state, Lazy>& s, double k_n, cons
   response r;
   r.phi_c = jamming_fraction(s.mu_p, s.e, p);
   r.gamma_hat = gabs * std::sqrt(s.rho_s * s.d * s.d * s.d / k_n);
-  const pressure_parts ph = pressure_hat(s.nu - r.phi_c, r.gamma_hat, p, restitution_factor(s.e, s.mu_p, p));
+  const pressure_parts ph = pressure_hat(s.nu - r.phi_c, r.gamma_hat, p, restitution_factor(s.e, s.mu_p, p),
+                                         quasi_static_factor(s.mu_p, p));
   r.dominant = ph.dominant;
   r.pressure = ph.p_hat * k_n / s.d;
   r.inertial_number = r.pressure > 0.0 ? gabs * s.d / std::sqrt(r.pressure / s.rho_s) : 0.0;
