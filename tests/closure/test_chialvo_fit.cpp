@@ -117,11 +117,13 @@ TEST_CASE("chialvo fit: exact synthetic data give back the constants (from the d
 
 TEST_CASE("chialvo fit: the friction law of a_qs is recovered from exact synthetic data") {
   // a_qs(μ_p) = a_qs + (a_qs_0 − a_qs) exp(−μ_p/a_qs_mu_ref): rising threefold with friction, as
-  // the project's DEM does; four frictions, so the law is over-determined by the quasi-static states.
+  // the project's DEM does; five frictions, so the law is over-determined by the quasi-static states.
+  // μ_p = 0 is among them: at the start (the defaults, a_qs_0 = 0) its a_qs(μ_p) is 0, where the
+  // Jacobian must stay finite.
   params t = truth();
   t.a_qs_0 = 0.08;
   t.a_qs_mu_ref = 0.35;
-  const auto s = synthetic(t, 0.0, 0.0, 7, {0.1, 0.3, 0.5, 1.0});
+  const auto s = synthetic(t, 0.0, 0.0, 7, {0.0, 0.1, 0.3, 0.5, 1.0});
   pressure_fit_options o = law_p();
   o.a_qs = friction_law_fit::law;
   const fit_report r = fit_pressure(s, params{}, o);  // from the defaults' law

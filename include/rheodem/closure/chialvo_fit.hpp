@@ -394,12 +394,16 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
       const double pint = p.a_int * std::pow(s.gamma_hat, p.exp_int);
       // ∂ln p̂ / ∂(each model quantity); ∂/∂φ_c is chained to the φ_c slots below
       double w_qs = 0, w_int = 1, w_in = 0, d_eqs = 0, d_eint = lg, d_ein = 0, d_phic = 0, model = pint;
-      // a_qs(μ_p) = qf a_qs, qf = 1 + (a_qs_0/a_qs − 1) E: ∂ln p̂_qs/∂(ln a_qs, a_qs_0, ln μ_ref) below
+      // a_qs(μ_p) = a_qs (1 − E) + a_qs_0 E, E = exp(−μ_p/μ_ref) (E = 0 without the law):
+      // ∂ln p̂/∂(ln a_qs, a_qs_0, ln μ_ref) = Δφ^{2/3}/p̂ · (a_qs (1 − E), E, (a_qs_0 − a_qs) E μ_p/μ_ref),
+      // finite even where a_qs(μ_p) = 0 (a_qs_0 = 0 at μ_p = 0)
       const double E = p.a_qs_mu_ref > 0.0 ? std::exp(-s.mu_p / p.a_qs_mu_ref) : 0.0;
       const double qf = quasi_static_factor(s.mu_p, p);
+      double q_over = 0;  // Δφ^{2/3}/p̂
       if (dphi > 0.0) {
         const double pqs = qf * p.a_qs * std::pow(dphi, p.exp_qs);
         model = pqs + pint;
+        q_over = std::pow(dphi, p.exp_qs) / model;
         w_qs = pqs / model;
         w_int = pint / model;
         d_eqs = w_qs * std::log(dphi);
@@ -420,9 +424,9 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
       for (std::size_t k = 0; k < slots.size(); ++k) {
         double v = 0;
         switch (slots[k]) {
-          case slot::a_qs: v = w_qs * (1.0 - E) / qf; break;
-          case slot::a_qs_0: v = w_qs * E / (qf * p.a_qs); break;
-          case slot::a_qs_ref: v = w_qs * (p.a_qs_0 - p.a_qs) * E * (s.mu_p / p.a_qs_mu_ref) / (qf * p.a_qs); break;
+          case slot::a_qs: v = q_over * p.a_qs * (1.0 - E); break;
+          case slot::a_qs_0: v = q_over * E; break;
+          case slot::a_qs_ref: v = q_over * (p.a_qs_0 - p.a_qs) * E * (s.mu_p / p.a_qs_mu_ref); break;
           case slot::a_int: v = w_int; break;
           case slot::a_inertial: v = w_in; break;
           case slot::exp_qs: v = d_eqs; break;
