@@ -4,7 +4,7 @@
 //   closure_table --model default|rop-kt|rop-fsm|ktgf|fsm|losert|mu-i|jop-kt|chialvo --nu NU --e E --mu MU
 //                 --gdot G [--op RHO|closure] [--pressure P] [--kstar K] [--alpha-visc A]
 //                 [--convention consistent|gdot2] [--restitution-exponent B] [--restitution-mu-ref M]
-//                 [--phi-c-slope S] [--json]
+//                 [--phi-c-slope S] [--restitution-distance-exponent C] [--json]
 //   closure_table --sweep GMIN:GMAX:N --csv FILE --nu NU [...]
 //
 // Reduced shear units d = m = 1 (ρ_s = 6/π). KT-based models use the PTE steady temperature, or
@@ -35,7 +35,8 @@ constexpr const char* default_model = "chialvo";
 const char* usage =
     "usage: closure_table --model default|rop-kt|rop-fsm|ktgf|fsm|losert|mu-i|jop-kt|chialvo --nu NU --e E --mu MU "
     "--gdot G [--op RHO|closure] [--temperature T] [--pressure P] [--kstar K] [--alpha-visc A] [--convention consistent|gdot2]\n"
-    "       [--restitution-exponent B] [--restitution-mu-ref M] [--phi-c-slope S] [--json]\n"
+    "       [--restitution-exponent B] [--restitution-mu-ref M] [--phi-c-slope S]\n"
+    "       [--restitution-distance-exponent C] [--json]\n"
     "       closure_table --sweep GMIN:GMAX:N --csv FILE --nu NU [--e E --mu MU --op RHO --pressure P --kstar K]\n"
     "  --model default  the closure that predicts best the DEM states no fit saw (now chialvo: needs\n"
     "                   --nu, --mu, --kstar; docs/validation.md section 9)\n"
@@ -53,9 +54,12 @@ const char* usage =
     "  --alpha-visc A   KTGF viscosity factor (2+A)/3, > -2 (default 1.3, thesis; MFIX 1.6; Lun 1)\n"
     "  --convention C   strain-rate invariant of the PTE: consistent (D:D) or gdot2 (thesis Table 4.1)\n"
     "  --restitution-exponent B, --restitution-mu-ref M   chialvo's restitution factor\n"
-    "                   ((1-e)/(1-e_ref))^(-B exp(-mu_p/M)); default the calibrated 0.3419, 8.036; B = 0: off\n"
+    "                   ((1-e)/(1-e_ref))^(-B (D/0.15)^C exp(-mu_p/M)), D = phi_c - nu; default the calibrated\n"
+    "                   0.7391, 7.523; B = 0: off\n"
+    "  --restitution-distance-exponent C   its distance weight (default the calibrated 1.242; 0: one B)\n"
     "  --phi-c-slope S  chialvo's jamming point phi_c(mu_p) + S (e - e_ref), e_ref = 0.7 (default the calibrated\n"
-    "                   0.008116; 0: off; fit_closures --model chialvo --jamming-shift fits S, B, M)\n"
+    "                   0.004637; 0: off; fit_closures --model chialvo --jamming-shift --restitution-distance\n"
+    "                   fits S, B, M, C)\n"
     "  --sweep A:B:N    N log-spaced shear rates from A to B; every model's tau and p to --csv FILE\n"
     "  --json           print one JSON object on stdout";
 
@@ -180,7 +184,7 @@ int main(int argc, char** argv) {
   rheodem::cli::parser cli(argc, argv, usage);
   cli.flag("--model").flag("--nu").flag("--e").flag("--mu").flag("--gdot").flag("--op").flag("--pressure");
   cli.flag("--kstar").flag("--alpha-visc").flag("--convention").flag("--sweep").flag("--csv").flag("--temperature");
-  cli.flag("--restitution-exponent").flag("--restitution-mu-ref").flag("--phi-c-slope");
+  cli.flag("--restitution-exponent").flag("--restitution-mu-ref").flag("--phi-c-slope").flag("--restitution-distance-exponent");
   cli.option("--json");
   cli.parse();
 
@@ -202,6 +206,8 @@ int main(int argc, char** argv) {
   in.chialvo.restitution_exponent = cli.get_double("--restitution-exponent", in.chialvo.restitution_exponent, -10.0, 10.0);
   in.chialvo.restitution_mu_ref = cli.get_double("--restitution-mu-ref", in.chialvo.restitution_mu_ref, 0.0, 1e6, true);
   in.chialvo.phi_c_restitution_slope = cli.get_double("--phi-c-slope", in.chialvo.phi_c_restitution_slope, -1.0, 1.0);
+  in.chialvo.restitution_distance_exponent =
+      cli.get_double("--restitution-distance-exponent", in.chialvo.restitution_distance_exponent, -10.0, 10.0);
   try {
     set_op_from_closure(in);
   } catch (const rheodem::error& e) {

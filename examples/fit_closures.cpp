@@ -24,7 +24,8 @@
 //   fit_closures --model chialvo --csv FILE[,FILE...] [--e E] [--nu-min V] [--nu-max V]
 //                [--phi-c auto|fixed|single|end-points|law] [--mu-c auto|fixed|single|end-points|law]
 //                [--a-qs fixed|law]
-//                [--exponents] [--mu-exponent] [--restitution] [--jamming-shift] [--rho-s R] [--d D] [--gdot G]
+//                [--exponents] [--mu-exponent] [--restitution] [--jamming-shift] [--restitution-distance]
+//                [--rho-s R] [--d D] [--gdot G]
 //   fit_closures --model op-closure --csv FILE[,FILE...] [--unweighted]
 // FILE: a CSV with a header holding at least nu, mu, kstar, op and the tensor components
 // s_xx s_yy s_zz s_xy s_xz s_yz (total) and sf_xx … sf_yz (fluidlike) — the op_nu.csv of
@@ -159,9 +160,12 @@ int run_chialvo(const rheodem::cli::parser& args) {
   // --jamming-shift: with the slope of φ_c(μ_p, e), weighted by p_err where every file has it
   std::optional<chialvo::fit_report> rest;
   chialvo::params fitted = cal.fitted;
+  if (args.has("--restitution-distance") && !args.has("--restitution") && !args.has("--jamming-shift"))
+    throw rheodem::configuration_error("--restitution-distance needs --restitution or --jamming-shift");
   if (args.has("--restitution") || args.has("--jamming-shift")) {
     chialvo::restitution_fit_options ropt;
     ropt.jamming_slope = args.has("--jamming-shift");
+    ropt.distance = args.has("--restitution-distance");
     ropt.weighted = ropt.jamming_slope && have_p_err;
     std::vector<chialvo::sample> all;
     for (const auto& x : all_e)
@@ -191,6 +195,8 @@ int run_chialvo(const rheodem::cli::parser& args) {
       .value("mu_c_ref", q.mu_c_ref).value("dmu", q.dmu).value("I0", q.I0).value("mu_exponent", q.mu_exponent)
       .value("e_ref", q.e_ref).value("restitution_exponent", q.restitution_exponent)
       .value("restitution_mu_ref", q.restitution_mu_ref).value("phi_c_restitution_slope", q.phi_c_restitution_slope)
+      .value("restitution_distance_exponent", q.restitution_distance_exponent)
+      .value("restitution_distance_ref", q.restitution_distance_ref)
       .end_object();
   write_errors(j, "errors_start", e0);
   write_errors(j, "errors_fitted", e1);
@@ -333,6 +339,8 @@ int main(int argc, char** argv) {
                    "  --jamming-shift    then fit beta, mu_e and the slope s of phi_c(mu_p, e) = phi_c(mu_p) + s (e - e_ref)\n"
                    "                     on the rows at every e, weighted by p_err (and a model scatter) where every\n"
                    "                     file has that column\n"
+                   "  --restitution-distance   with either: also the exponent c of beta (D/D0)^c, D = phi_c - nu\n"
+                   "                     (restitution_distance_exponent; D0 = restitution_distance_ref = 0.15)\n"
                    "  --rho-s R, --d D, --gdot G   units of the CSV (default 6/pi, 1, 1: the shear scene)\n"
                    "--model op-closure: the eight constants of the global order-parameter closure rho(nu, mu_p,\n"
                    "  k*, e) (closure/order_parameter_closure.hpp) on columns nu, mu, kstar, op, op_err [, e] of\n"
@@ -343,7 +351,7 @@ int main(int argc, char** argv) {
                    "  (pressure-controlled homogeneous shear: scripts/reproduce.py mu_i).");
   args.flag("--csv").flag("--model").flag("--e").flag("--nu-min").flag("--nu-max").flag("--phi-c").flag("--mu-c").flag("--a-qs");
   args.flag("--rho-s").flag("--d").flag("--gdot").option("--json").option("--exponents").option("--mu-exponent")
-      .option("--restitution").option("--jamming-shift").option("--unweighted");
+      .option("--restitution").option("--jamming-shift").option("--restitution-distance").option("--unweighted");
   args.parse();
   if (!args.has("--csv")) args.fail("--csv FILE is required");
   const std::string model = args.get_string("--model", "op", {"op", "op-closure", "chialvo", "mu-i"});

@@ -301,7 +301,7 @@ void bind_params(py::module_& m) {
   RHEODEM_CH(a_inertial); RHEODEM_CH(exp_inertial); RHEODEM_CH(mu_c_0); RHEODEM_CH(mu_c_inf);
   RHEODEM_CH(mu_c_ref); RHEODEM_CH(dmu); RHEODEM_CH(I0); RHEODEM_CH(mu_exponent); RHEODEM_CH(strain_rate_floor);
   RHEODEM_CH(e_ref); RHEODEM_CH(restitution_exponent); RHEODEM_CH(restitution_mu_ref);
-  RHEODEM_CH(phi_c_restitution_slope);
+  RHEODEM_CH(phi_c_restitution_slope); RHEODEM_CH(restitution_distance_exponent); RHEODEM_CH(restitution_distance_ref);
 #undef RHEODEM_CH
 }
 

@@ -109,7 +109,7 @@ std::vector<Eigen::Matrix3d> to_tensors(const py::handle& obj, const char* name,
 // ---- results as dicts --------------------------------------------------------------------------
 
 /// The fields of chialvo::params in fit_closures' "params" object (its order).
-constexpr std::array<std::pair<const char*, double ch::params::*>, 22> chialvo_fields{{
+constexpr std::array<std::pair<const char*, double ch::params::*>, 24> chialvo_fields{{
     {"phi_c_0", &ch::params::phi_c_0}, {"phi_c_inf", &ch::params::phi_c_inf},
     {"phi_c_mu_ref", &ch::params::phi_c_mu_ref}, {"phi_c_override", &ch::params::phi_c_override},
     {"a_qs", &ch::params::a_qs}, {"exp_qs", &ch::params::exp_qs}, {"a_qs_0", &ch::params::a_qs_0},
@@ -121,6 +121,8 @@ constexpr std::array<std::pair<const char*, double ch::params::*>, 22> chialvo_f
     {"restitution_exponent", &ch::params::restitution_exponent},
     {"restitution_mu_ref", &ch::params::restitution_mu_ref},
     {"phi_c_restitution_slope", &ch::params::phi_c_restitution_slope},
+    {"restitution_distance_exponent", &ch::params::restitution_distance_exponent},
+    {"restitution_distance_ref", &ch::params::restitution_distance_ref},
 }};
 
 py::dict to_dict(const ch::params& p) {
@@ -224,7 +226,8 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
                            const py::object& tau_, const py::object& e_, double e_filter, double nu_min, double nu_max,
                            const std::string& phi_c, const std::string& mu_c, bool exponents, bool mu_exponent,
                            double rho_s, double d, double gdot, const std::optional<ch::params>& start_,
-                           bool restitution, const py::object& p_err_, bool jamming_shift, const std::string& a_qs) {
+                           bool restitution, const py::object& p_err_, bool jamming_shift, const std::string& a_qs,
+                           bool restitution_distance) {
   using rheodem::detail::require_closed;
   // the example's flag ranges: --e in (0, 1], --nu-min/--nu-max in [0, 1], --rho-s, --d, --gdot in (0, 1e30]
   rheodem::detail::require_half_open("e_filter", e_filter, 0.0, 1.0);
@@ -276,9 +279,12 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
   }
   std::optional<ch::fit_report> rest;
   ch::params fitted = cal.fitted;
+  if (restitution_distance && !restitution && !jamming_shift)
+    throw py::value_error("restitution_distance needs restitution or jamming_shift (as --restitution-distance)");
   if (restitution || jamming_shift) {
     ch::restitution_fit_options ropt;
     ropt.jamming_slope = jamming_shift;
+    ropt.distance = restitution_distance;
     ropt.weighted = jamming_shift && !p_err_.is_none();
     std::vector<ch::sample> all;
     for (const auto& x : all_e)
@@ -354,7 +360,7 @@ void init_fits(py::module_& m) {
         py::kw_only(), "e_filter"_a = 0.7, "nu_min"_a = 0.0, "nu_max"_a = 1.0, "phi_c"_a = "auto", "mu_c"_a = "auto",
         "exponents"_a = false, "mu_exponent"_a = false, "rho_s"_a = 6.0 / std::numbers::pi, "d"_a = 1.0,
         "gdot"_a = 1.0, "start"_a = py::none(), "restitution"_a = false, "p_err"_a = py::none(),
-        "jamming_shift"_a = false, "a_qs"_a = "fixed",
+        "jamming_shift"_a = false, "a_qs"_a = "fixed", "restitution_distance"_a = false,
         "Calibrate the Chialvo-Sundaresan closure on DEM states (closure::chialvo::calibrate), as fit_closures "
         "--model chialvo: rows with e == e_filter (all rows when e is None) and nu_min <= nu <= nu_max, a repeated "
         "(nu, mu, kstar, e) once. phi_c, mu_c: 'auto' | 'fixed' | 'single' | 'end-points' | 'law'; a_qs: 'fixed' | "
@@ -363,7 +369,8 @@ void init_fits(py::module_& m) {
         "errors_fitted, states; restitution=True (--restitution) then fits the restitution factor on the rows "
         "at every e: restitution_fit, restitution_samples, errors_all_e_without_restitution, errors_all_e_fitted; "
         "jamming_shift=True (--jamming-shift) fits the factor and the slope of phi_c(mu_p, e) there, weighted by "
-        "p_err (the DEM's standard errors of p) when given.");
+        "p_err (the DEM's standard errors of p) when given; restitution_distance=True (--restitution-distance) "
+        "adds the exponent c of the distance weight (D/D0)^c of beta.");
   m.def("mu_i_fit", [](const py::object& I_, const py::object& mu_, const py::object& phi_, const py::object& mu_err_,
                        const py::object& phi_err_) {
     const auto [I, mu] = to_columns<2>({{{I_, "I"}, {mu_, "mu"}}});

@@ -349,8 +349,8 @@ TEST_CASE("chialvo fit_restitution: exact synthetic data give beta and mu_e back
         for (double ks : {1e4, 1e5, 1e6}) {
           sample x;
           x.nu = nu, x.mu_p = mu_p, x.e = e, x.gamma_hat = 1.0 / std::sqrt(ks);
-          x.p_hat = pressure_hat(nu - jamming_fraction(mu_p, t), x.gamma_hat, t, restitution_factor(e, mu_p, t),
-                                 quasi_static_factor(mu_p, t)).p_hat;
+          const double dphi = nu - jamming_fraction(mu_p, t);
+          x.p_hat = pressure_hat(dphi, x.gamma_hat, t, restitution_factor(e, mu_p, t, dphi), quasi_static_factor(mu_p, t)).p_hat;
           x.friction = stress_ratio(mu_p, x.gamma_hat / std::sqrt(x.p_hat), t);
           s.push_back(x);
         }
@@ -369,12 +369,11 @@ TEST_CASE("chialvo fit_restitution: exact synthetic data give beta and mu_e back
 }
 
 TEST_CASE("chialvo fit: the default restitution constants are the calibration on the committed training states") {
-  // fit_closures --model chialvo --a-qs law --jamming-shift on validation/medium's op_nu,
-  // op_kstar, models, rop_kt, op_mu and op_e (e = 0.5, 0.7, 0.9): beta, mu_e and the slope s of
-  // φ_c(μ_p, e), weighted by the DEM's p_err and a model scatter, written with 4 digits (the other
-  // constants from the main calibration, as the example does, but here from the 4-digit defaults).
-  // mu_e is barely determined (8 ± 21): that start moves it by 1.8 %, a thousandth of its standard
-  // error, so it is checked to 3 %.
+  // fit_closures --model chialvo --a-qs law --jamming-shift --restitution-distance on
+  // validation/medium's op_nu, op_kstar, models, rop_kt, op_mu and op_e (e = 0.5, 0.7, 0.9): beta,
+  // mu_e, the slope s of φ_c(μ_p, e) and the distance exponent c, weighted by the DEM's p_err and a
+  // model scatter, written with 4 digits (the other constants from the main calibration, as the
+  // example does). mu_e is poorly determined (7.5 ± 9.9), so it is checked to 3 %.
   const auto s = committed_dem_samples(true);
   CHECK(s.size() == 112);
   const params d{};
@@ -383,13 +382,15 @@ TEST_CASE("chialvo fit: the default restitution constants are the calibration on
   const calibration c = calibrate(committed_dem_samples(), d, o, law_mu());
   restitution_fit_options ro;
   ro.jamming_slope = true;
+  ro.distance = true;
   ro.weighted = true;
   const fit_report r = fit_restitution(s, c.fitted, ro);
-  REQUIRE(r.values.size() == 3);
+  REQUIRE(r.values.size() == 4);
   CHECK(r.values[0].value == doctest::Approx(d.restitution_exponent).epsilon(5e-4));
   CHECK(r.values[1].value == doctest::Approx(d.restitution_mu_ref).epsilon(3e-2));
   CHECK(r.values[2].value == doctest::Approx(d.phi_c_restitution_slope).epsilon(5e-4));
-  CHECK(r.rms_relative_error == doctest::Approx(0.1308).epsilon(0.01));
+  CHECK(r.values[3].value == doctest::Approx(d.restitution_distance_exponent).epsilon(5e-4));
+  CHECK(r.rms_relative_error == doctest::Approx(0.0925).epsilon(0.01));
   MESSAGE("beta = " << r.values[0].value << " +- " << r.values[0].std_error << ", mu_e = " << r.values[1].value
                     << " +- " << r.values[1].std_error << ", s = " << r.values[2].value << ", rms relative error of p "
                     << r.rms_relative_error);
@@ -431,8 +432,8 @@ std::vector<sample> restitution_samples(const params& t, double sigma_dem, doubl
           x.nu = nu, x.mu_p = mu_p, x.e = e, x.gamma_hat = 1.0 / std::sqrt(ks);
           x.p_rel_err = sigma_dem * (1.0 + static_cast<double>(out.size() % 3)) / 2.0;
           const double sd = std::sqrt(x.p_rel_err * x.p_rel_err + sigma_model * sigma_model);
-          x.p_hat = pressure_hat(nu - jamming_fraction(mu_p, e, t), x.gamma_hat, t, restitution_factor(e, mu_p, t),
-                                 quasi_static_factor(mu_p, t)).p_hat *
+          const double dphi = nu - jamming_fraction(mu_p, e, t);
+          x.p_hat = pressure_hat(dphi, x.gamma_hat, t, restitution_factor(e, mu_p, t, dphi), quasi_static_factor(mu_p, t)).p_hat *
                     std::exp(sd * rng.normal(c++));
           x.friction = stress_ratio(mu_p, x.gamma_hat / std::sqrt(x.p_hat), t);
           out.push_back(x);
@@ -493,6 +494,47 @@ TEST_CASE("chialvo e-dependent jamming point: the old model where the shift vani
   bad = q;
   bad.e_ref = 1.0;
   check_names([&] { return jamming_fraction(0.4, 0.9, bad); }, "e_ref");
+}
+
+TEST_CASE("chialvo fit_restitution with the distance weight: exact synthetic data give beta, mu_e, s and c back") {
+  // β (D/D_0)^c, D = φ_c − ν: the truth has c = 0.9 (the fit starts from c = 0, β = 1, μ_e = 0.3, s = 0)
+  params t = restitution_truth();
+  t.restitution_distance_exponent = 0.9;
+  const auto s = restitution_samples(t, 0.0, 0.0, 3);
+  restitution_fit_options o = joint(false);
+  o.distance = true;
+  const fit_report r = fit_restitution(s, t, o);
+  REQUIRE(r.values.size() == 4);
+  CHECK(r.values[3].name == "restitution_distance_exponent");
+  CHECK(r.values[0].value == doctest::Approx(0.6).epsilon(1e-8));
+  CHECK(r.values[1].value == doctest::Approx(0.8).epsilon(1e-8));
+  CHECK(r.values[2].value == doctest::Approx(0.02).epsilon(1e-8));
+  CHECK(r.values[3].value == doctest::Approx(0.9).epsilon(1e-8));
+  CHECK(r.max_relative_error < 1e-10);
+  // the weight itself: 1 at D_0 and without Δφ, (D/D_0)^c below jamming, 0 at and above it (c > 0)
+  CHECK(restitution_distance_weight(-t.restitution_distance_ref, t) == doctest::Approx(1.0).epsilon(1e-15));
+  CHECK(restitution_distance_weight(std::nan(""), t) == 1.0);
+  CHECK(restitution_distance_weight(-0.03, t) == doctest::Approx(std::pow(0.2, 0.9)).epsilon(1e-14));
+  CHECK(restitution_distance_weight(0.01, t) == 0.0);
+  CHECK(restitution_factor(0.9, 0.3, t, 0.01) == 1.0);  // no restitution effect at jamming
+  params off = t;
+  off.restitution_distance_exponent = 0.0;
+  CHECK(restitution_factor(0.9, 0.3, off, -0.03) == restitution_factor(0.9, 0.3, off));
+  // evaluate() applies the weight at the state's own distance to jamming
+  for (double nu : {0.45, 0.58}) {
+    rheodem::closure::flow_state st;
+    st.nu = nu, st.mu_p = 0.3, st.e = 0.9;
+    st.grad_u = rheodem::closure::simple_shear(1.0);
+    const double k_n = 1e5 * st.rho_s, dphi = nu - jamming_fraction(0.3, 0.9, t);
+    const double want = pressure_hat(dphi, 1.0 / std::sqrt(1e5), t, restitution_factor(0.9, 0.3, t, dphi),
+                                     quasi_static_factor(0.3, t)).p_hat * k_n;
+    CHECK(evaluate(st, k_n, t).pressure == doctest::Approx(want).epsilon(1e-13));
+    CHECK(evaluate(st, k_n, t).pressure != doctest::Approx(evaluate(st, k_n, off).pressure).epsilon(1e-6));
+  }
+  // the factor without its exponent cannot take c
+  restitution_fit_options bad = o;
+  bad.factor = false;
+  CHECK_THROWS_AS(fit_restitution(s, t, bad), rheodem::configuration_error);
 }
 
 TEST_CASE("chialvo fit_restitution with the jamming slope: exact synthetic data give beta, mu_e and s back") {

@@ -219,9 +219,9 @@ TEST_CASE("op closure: the default constants are the calibration on the committe
   CHECK(s.size() == 112);
   const fit_report r = fit(s);
   const std::map<std::string, std::string> printed = {
-      {"plateau_mu_ref", "0.32596"}, {"plateau_friction_exponent", "1.2557"}, {"plateau_kstar_exponent", "0.17373"},
-      {"width", "0.026927"}, {"width_kstar_exponent", "0.26530"}, {"width_restitution", "1.6796"},
-      {"width_friction_exponent", "0.42025"}, {"rise_exponent", "2.0095"}};
+      {"plateau_mu_ref", "0.32586"}, {"plateau_friction_exponent", "1.2517"}, {"plateau_kstar_exponent", "0.17452"},
+      {"width", "0.026818"}, {"width_kstar_exponent", "0.26660"}, {"width_restitution", "1.7543"},
+      {"width_friction_exponent", "0.42250"}, {"rise_exponent", "2.0052"}};
   const auto defaults = values_of(params{});
   for (const auto& [name, v] : values_of(r)) {
     CAPTURE(name);
@@ -229,6 +229,6 @@ TEST_CASE("op closure: the default constants are the calibration on the committe
     CHECK(defaults.at(name) == std::stod(printed.at(name)));
   }
   // the fit quality quoted in docs/validation.md §9
-  CHECK(r.model_scatter == doctest::Approx(0.2120).epsilon(0.005));
-  CHECK(r.median_relative_error == doctest::Approx(0.1198).epsilon(0.01));
+  CHECK(r.model_scatter == doctest::Approx(0.2067).epsilon(0.005));
+  CHECK(r.median_relative_error == doctest::Approx(0.1176).epsilon(0.01));
 }

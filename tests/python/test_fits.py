@@ -269,15 +269,17 @@ def test_chialvo_restitution_matches_the_example(examples_dir):
 
 
 def test_chialvo_jamming_shift_matches_the_example(examples_dir):
-    # --a-qs law --jamming-shift: the calibration of the defaults (docs/physics.md): the main
-    # constants with the friction law of a_qs on the e = 0.7 states, then beta, mu_e and the slope
-    # of phi_c(mu_p, e) on the training states at every e, weighted by the CSVs' p_err
+    # --a-qs law --jamming-shift --restitution-distance: the calibration of the defaults
+    # (docs/physics.md): the main constants with the friction law of a_qs on the e = 0.7 states,
+    # then beta, mu_e, the slope of phi_c(mu_p, e) and the distance exponent c on the training
+    # states at every e, weighted by the CSVs' p_err
     files = list(CHIALVO_FILES) + [MEDIUM / "op_mu.csv", MEDIUM / "op_e.csv"]
-    flags = ["--a-qs", "law", "--jamming-shift"]
+    flags = ["--a-qs", "law", "--jamming-shift", "--restitution-distance"]
     out = run_fit_closures(examples_dir, "--model", "chialvo", "--csv", ",".join(map(str, files)), *flags)
     assert out.returncode == 0, out.stderr
     want = json.loads(out.stdout)
-    got = rheodem.fit_closures([rheodem.read_csv(f) for f in files], model="chialvo", a_qs="law", jamming_shift=True)
+    got = rheodem.fit_closures([rheodem.read_csv(f) for f in files], model="chialvo", a_qs="law", jamming_shift=True,
+                               restitution_distance=True)
     assert got == want
     fit = got["restitution_fit"]
     assert fit["weighted"] is True and got["restitution_samples"] == 112
@@ -287,9 +289,12 @@ def test_chialvo_jamming_shift_matches_the_example(examples_dir):
     # leaves a flat direction), a small fraction of every standard error: hence rel=5e-3.
     d = rheodem.ChialvoParams()
     assert v["phi_c_restitution_slope"][0] == pytest.approx(d.phi_c_restitution_slope, rel=5e-3)
-    assert v["phi_c_restitution_slope"][1] == pytest.approx(0.0015, rel=2e-2)
+    assert v["phi_c_restitution_slope"][1] == pytest.approx(0.0012, rel=2e-2)
     assert v["restitution_exponent"][0] == pytest.approx(d.restitution_exponent, rel=5e-3)
-    assert fit["model_scatter"] == pytest.approx(0.1325, rel=1e-2)
+    assert v["restitution_distance_exponent"][0] == pytest.approx(d.restitution_distance_exponent, rel=5e-3)
+    assert fit["model_scatter"] == pytest.approx(0.0901, rel=1e-2)
+    with pytest.raises(ValueError, match="restitution_distance needs"):
+        rheodem.fit_closures([rheodem.read_csv(f) for f in files], model="chialvo", restitution_distance=True)
     assert got["params"]["a_qs_mu_ref"] == pytest.approx(d.a_qs_mu_ref, rel=5e-3)
     assert got["params"]["phi_c_restitution_slope"] == v["phi_c_restitution_slope"][0]
     assert got["errors_all_e_fitted"]["p_rms_relative"] < got["errors_all_e_without_restitution"]["p_rms_relative"]

@@ -56,8 +56,9 @@ struct sample {
 };
 
 /// The restitution factor of a sample (params::restitution): 1 for a sample at e_ref (e = 0).
-inline double sample_restitution_factor(const sample& s, const params& p) {
-  return s.e == 0.0 ? 1.0 : restitution_factor(s.e, s.mu_p, p);
+/// At the sample's distance to jamming Δφ = ν − φ_c(μ_p, e) (restitution_distance_weight).
+inline double sample_restitution_factor(const sample& s, const params& p, double delta_phi) {
+  return s.e == 0.0 ? 1.0 : restitution_factor(s.e, s.mu_p, p, delta_phi);
 }
 
 /// The jamming point of a sample, φ_c(μ_p, e); φ_c(μ_p) for a sample at e_ref (e = 0).
@@ -131,7 +132,7 @@ enum class slot {
   a_qs, a_int, a_inertial, exp_qs, exp_int, exp_inertial,
   phi_c_single, phi_c_0, phi_c_inf, phi_c_ref, a_qs_0, a_qs_ref,
   mu_c_single, mu_c_0, mu_c_inf, mu_c_ref, dmu, I0, mu_exponent,
-  restitution_exponent, restitution_mu_ref, phi_c_restitution_slope
+  restitution_exponent, restitution_mu_ref, phi_c_restitution_slope, restitution_distance_exponent
 };
 
 inline const char* slot_name(slot s) noexcept {
@@ -158,6 +159,7 @@ inline const char* slot_name(slot s) noexcept {
     case slot::restitution_exponent: return "restitution_exponent";
     case slot::restitution_mu_ref: return "restitution_mu_ref";
     case slot::phi_c_restitution_slope: return "phi_c_restitution_slope";
+    case slot::restitution_distance_exponent: return "restitution_distance_exponent";
   }
   return "";
 }
@@ -192,6 +194,7 @@ inline double& field(params& p, slot s) noexcept {
     case slot::restitution_exponent: return p.restitution_exponent;
     case slot::restitution_mu_ref: return p.restitution_mu_ref;
     case slot::phi_c_restitution_slope: return p.phi_c_restitution_slope;
+    case slot::restitution_distance_exponent: return p.restitution_distance_exponent;
   }
   return p.a_qs;
 }
@@ -411,14 +414,16 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
         d_phic = -w_qs * p.exp_qs / dphi;
       } else if (dphi < 0.0) {
         const double D = -dphi;
-        const double pin = sample_restitution_factor(s, p) * p.a_inertial * s.gamma_hat * s.gamma_hat *
+        const double F = sample_restitution_factor(s, p, dphi);
+        const double pin = F * p.a_inertial * s.gamma_hat * s.gamma_hat *
                            std::pow(D, -p.exp_inertial);
         model = 1.0 / (1.0 / pin + 1.0 / pint);
         w_in = model / pin;
         w_int = model / pint;
         d_eint = w_int * lg;
         d_ein = -w_in * std::log(D);
-        d_phic = -w_in * p.exp_inertial / D;  // ∂ln p̂_I/∂D = −exp_I/D, D = φ_c − ν
+        // ln F ∝ (D/D_0)^c: ∂ln F/∂D = c ln F/D (0 at e_ref or with c = 0)
+        d_phic = -w_in * p.exp_inertial / D + w_in * p.restitution_distance_exponent * std::log(F) / D;  // ∂ln p̂_I/∂D = −exp_I/D, D = φ_c − ν
       }
       r(i) = std::log(model) - std::log(s.p_hat);
       for (std::size_t k = 0; k < slots.size(); ++k) {
@@ -520,6 +525,7 @@ inline calibration calibrate(std::span<const sample> samples, const params& star
 struct restitution_fit_options {
   bool factor = true;          ///< β (restitution_exponent) and μ_e (restitution_mu_ref) of F(e, μ_p)
   bool jamming_slope = false;  ///< s (phi_c_restitution_slope) of φ_c(μ_p, e) = φ_c(μ_p) + s (e − e_ref)
+  bool distance = false;       ///< c (restitution_distance_exponent): β grows as (D/D_0)^c, D = φ_c − ν
   /// Weights 1/(σ_i² + σ_m²) on ln p̂, σ_i the samples' p_rel_err (all > 0), σ_m the model's own
   /// scatter, solved with the fit so that χ²/dof = 1: the DEM's error bars set the relative weights
   /// and, with σ_m, the standard errors. Unweighted: s² = Σr²/(N − m) from the residuals alone.
@@ -531,8 +537,9 @@ struct restitution_fit_options {
 /// Least-squares restitution dependence on ln p̂, every other constant kept at `start`: β and μ_e
 /// of the restitution factor and/or the slope s of the e-dependent jamming point. The samples at
 /// e ≠ e_ref carry the information: F acts below jamming only, the φ_c shift on both sides.
-/// The iteration starts from β = 1 (smooth-sphere kinetic theory, p ∝ 1/(1 − e)), μ_e = 0.3 and
-/// s = 0 whatever `start` holds for the fitted ones, so that the result depends on the data alone.
+/// The iteration starts from β = 1 (smooth-sphere kinetic theory, p ∝ 1/(1 − e)), μ_e = 0.3,
+/// s = 0 and c = 0 whatever `start` holds for the fitted ones, so that the result depends on the
+/// data alone.
 template <int Lazy = 0>
 inline fit_report fit_restitution(std::span<const sample> samples, const params& start,
                                   const restitution_fit_options& opt) {
@@ -540,11 +547,16 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
   std::vector<slot> slots;
   if (opt.factor) fit_detail::append(slots, {slot::restitution_exponent, slot::restitution_mu_ref});
   if (opt.jamming_slope) slots.push_back(slot::phi_c_restitution_slope);
+  if (opt.distance) {
+    if (!opt.factor) throw configuration_error("restitution_fit_options::distance needs factor (c scales the factor's beta)");
+    slots.push_back(slot::restitution_distance_exponent);
+  }
   if (slots.empty()) throw domain_error("fitted parameters", 0.0, ">= 1 (factor and jamming_slope are off)");
   rheodem::detail::require_positive("max_iterations", opt.max_iterations);
   params p0 = start;
   if (opt.factor) p0.restitution_exponent = 1.0, p0.restitution_mu_ref = 0.3;
   if (opt.jamming_slope) p0.phi_c_restitution_slope = 0.0;
+  if (opt.distance) p0.restitution_distance_exponent = 0.0;
   // samples at e != e_ref that move a fitted constant (the factor: below jamming)
   std::size_t informative = 0;
   for (const sample& s : samples)
@@ -564,7 +576,7 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
       const sample& s = samples[static_cast<std::size_t>(i)];
       const double phi_c = sample_jamming_fraction(s, p);
       const double dphi = s.nu - phi_c;
-      const double F = sample_restitution_factor(s, p);
+      const double F = sample_restitution_factor(s, p, dphi);
       const double qf = quasi_static_factor(s.mu_p, p);
       const pressure_parts ph = pressure_hat(dphi, s.gamma_hat, p, F, qf);
       if (!(ph.p_hat > 0.0)) return false;
@@ -574,22 +586,29 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
       if (dphi < 0.0) {
         const double pin = F * p.a_inertial * s.gamma_hat * s.gamma_hat * std::pow(-dphi, -p.exp_inertial);
         w_in = ph.p_hat / pin;
-        d_phic = -w_in * p.exp_inertial / (-dphi);
+        // D = φ_c − ν enters p̂_I as D^{−exp_I} and ln F as (D/D_0)^c
+        d_phic = -w_in * p.exp_inertial / (-dphi) + w_in * p.restitution_distance_exponent * std::log(F) / (-dphi);
       } else if (dphi > 0.0) {
         d_phic = -(qf * p.a_qs * std::pow(dphi, p.exp_qs) / ph.p_hat) * p.exp_qs / dphi;
       }
       for (Eigen::Index k = 0; k < m; ++k) {
         double v = 0;
         if (s.e != 0.0) switch (slots[static_cast<std::size_t>(k)]) {
-            // ln F = −β w L with w = exp(−μ_p/μ_e), L = ln((1−e)/(1−e_ref))
+            // ln F = −β g w L with w = exp(−μ_p/μ_e), g = (D/D_0)^c, L = ln((1−e)/(1−e_ref))
             case slot::restitution_exponent:
-              if (dphi < 0.0) v = w_in * (-std::exp(-s.mu_p / p.restitution_mu_ref) * std::log((1.0 - s.e) / (1.0 - p.e_ref)));
+              if (dphi < 0.0)
+                v = w_in * (-restitution_distance_weight(dphi, p) * std::exp(-s.mu_p / p.restitution_mu_ref) *
+                            std::log((1.0 - s.e) / (1.0 - p.e_ref)));
               break;
             case slot::restitution_mu_ref:  // per ln μ_e
               if (dphi < 0.0) {
                 const double wf = std::exp(-s.mu_p / p.restitution_mu_ref), L = std::log((1.0 - s.e) / (1.0 - p.e_ref));
-                v = w_in * (-p.restitution_exponent * L * wf * s.mu_p / p.restitution_mu_ref);
+                v = w_in * (-p.restitution_exponent * restitution_distance_weight(dphi, p) * L * wf * s.mu_p /
+                            p.restitution_mu_ref);
               }
+              break;
+            case slot::restitution_distance_exponent:  // ∂ln F/∂c = ln F ln(D/D_0)
+              if (dphi < 0.0) v = w_in * std::log(F) * std::log(-dphi / p.restitution_distance_ref);
               break;
             case slot::phi_c_restitution_slope: v = d_phic * (s.e - p.e_ref); break;
             default: break;

@@ -36,6 +36,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <limits>
 
 #include "rheodem/closure/flow_state.hpp"
 #include "rheodem/core/error.hpp"
@@ -47,7 +48,7 @@ struct params {
   // — the pressure and the stress ratio on the 71 training states at e = 0.7 (op_nu, op_kstar,
   // models, rop_kt, op_mu: ν = 0.45–0.62, μ_p = 0.05–1.0, k* = 1e4–1e7), then the restitution
   // terms on the 112 at e = 0.5–0.9 (+ op_e): fit_closures --model chialvo --a-qs law
-  // --jamming-shift. Standard errors in docs/physics.md. The exponents are the model's (see the
+  // --jamming-shift --restitution-distance. Standard errors in docs/physics.md. The exponents are the model's (see the
   // header comment).
   // Jamming point φ_c(μ_p) = φ_c∞ + (φ_c0 − φ_c∞) exp(−μ_p/μ_ref), or phi_c_override if > 0.
   double phi_c_0 = 0.6272;
@@ -70,17 +71,22 @@ struct params {
   double mu_c_0 = 0.1655, mu_c_inf = 0.3828, mu_c_ref = 0.2004;
   double dmu = 0.5640, I0 = 0.6564, mu_exponent = 1.0;
   // Restitution (ours: the paper's model has no e). The inertial asymptote is scaled by
-  //   F(e, μ_p) = ((1 − e)/(1 − e_ref))^(−β exp(−μ_p/μ_e)),
+  //   F(e, μ_p, Δφ) = ((1 − e)/(1 − e_ref))^(−β (D/D_0)^c exp(−μ_p/μ_e)),  D = −Δφ = φ_c − ν,
   // the kinetic-theory growth of a collisional pressure as the grains get elastic (p ∝ 1/(1 − e)
   // for smooth spheres: β = 1), fading as the tangential dissipation of rough grains takes over
-  // (μ_e; the fit leaves it undetermined, 8 ± 21: no fade within μ_p ≤ 1). F = 1 at e = e_ref, the
-  // restitution of the calibration above; β = 0 switches it off.
-  double e_ref = 0.7, restitution_exponent = 0.3419, restitution_mu_ref = 8.036;  // ± 0.058, ± 21
+  // (μ_e; the fit leaves it poorly determined, 7.5 ± 9.9: little fade within μ_p ≤ 1). F = 1 at
+  // e = e_ref, the restitution of the calibration above; β = 0 switches it off.
+  double e_ref = 0.7, restitution_exponent = 0.7391, restitution_mu_ref = 7.523;  // ± 0.065, ± 9.9
+  // The restitution exponent grows with the distance to jamming (ours): β → β (D/D_0)^c, D = φ_c − ν,
+  // D_0 = restitution_distance_ref (not fitted): collisional, kinetic-theory-like far from jamming
+  // (β (D/D_0)^c ≈ 1 at D ≈ 0.19), fading where the contact network carries the stress.
+  // c = 1.242 ± 0.19 (fit_restitution, distance); c = 0: the same β everywhere.
+  double restitution_distance_exponent = 1.242, restitution_distance_ref = 0.15;
   // Restitution-dependent jamming point (ours): φ_c(μ_p, e) = φ_c(μ_p) + s (e − e_ref), s =
   // phi_c_restitution_slope, on the law or the override — elastic grains jam denser if s > 0.
-  // Linear, not in ln(1 − e), so that φ_c stays finite as e → 1. Fitted with β and μ_e by
-  // fit_restitution (jamming_slope, weighted): s = 0.0081 ± 0.0015; 0 switches it off.
-  double phi_c_restitution_slope = 0.008116;
+  // Linear, not in ln(1 − e), so that φ_c stays finite as e → 1. Fitted with β, μ_e and c by
+  // fit_restitution (jamming_slope, distance, weighted): s = 0.0046 ± 0.0012; 0 switches it off.
+  double phi_c_restitution_slope = 0.004637;
   double strain_rate_floor = 1e-12;
 };
 
@@ -135,14 +141,28 @@ inline double stress_ratio(double mu_p, double I, const params& p = {}) {
   return mu_c + p.dmu / (1.0 + std::pow(p.I0 / I, p.mu_exponent));
 }
 
-/// F(e, μ_p) of the inertial asymptote (params: restitution); 1 when β = 0 or e = e_ref.
-inline double restitution_factor(double e, double mu_p, const params& p = {}) {
+/// (D/D_0)^c, D = −Δφ = φ_c − ν, of the restitution exponent (params: restitution_distance_*):
+/// 1 when c = 0 or when no Δφ is given (NaN: at the reference distance D_0); 0 at or above
+/// jamming for c > 0 (where the inertial asymptote it scales is not used).
+inline double restitution_distance_weight(double delta_phi, const params& p = {}) {
+  if (p.restitution_distance_exponent == 0.0 || std::isnan(delta_phi)) return 1.0;
+  rheodem::detail::require_finite("restitution_distance_exponent", p.restitution_distance_exponent);
+  rheodem::detail::require_positive("restitution_distance_ref", p.restitution_distance_ref);
+  if (!(delta_phi < 0.0)) return p.restitution_distance_exponent > 0.0 ? 0.0 : 1.0;
+  return std::pow(-delta_phi / p.restitution_distance_ref, p.restitution_distance_exponent);
+}
+
+/// F(e, μ_p, Δφ) of the inertial asymptote (params: restitution); 1 when β = 0 or e = e_ref.
+/// Without Δφ (NaN), at the reference distance D_0 of the distance weight.
+inline double restitution_factor(double e, double mu_p, const params& p = {},
+                                 double delta_phi = std::numeric_limits<double>::quiet_NaN()) {
   if (p.restitution_exponent == 0.0) return 1.0;
   rheodem::detail::require_open("e (with a restitution dependence)", e, 0.0, 1.0);
   rheodem::detail::require_open("e_ref", p.e_ref, 0.0, 1.0);
   rheodem::detail::require_positive("restitution_mu_ref", p.restitution_mu_ref);
   rheodem::detail::require_non_negative("mu_p", mu_p);
-  return std::pow((1.0 - e) / (1.0 - p.e_ref), -p.restitution_exponent * std::exp(-mu_p / p.restitution_mu_ref));
+  return std::pow((1.0 - e) / (1.0 - p.e_ref), -p.restitution_exponent * restitution_distance_weight(delta_phi, p) *
+                                                   std::exp(-mu_p / p.restitution_mu_ref));
 }
 
 /// a_qs(μ_p)/a_qs, the factor of the quasi-static asymptote (params: a_qs_0, a_qs_mu_ref); 1 when
@@ -198,7 +218,7 @@ inline response evaluate(const lazy::type<flow_state, Lazy>& s, double k_n, cons
   response r;
   r.phi_c = jamming_fraction(s.mu_p, s.e, p);
   r.gamma_hat = gabs * std::sqrt(s.rho_s * s.d * s.d * s.d / k_n);
-  const pressure_parts ph = pressure_hat(s.nu - r.phi_c, r.gamma_hat, p, restitution_factor(s.e, s.mu_p, p),
+  const pressure_parts ph = pressure_hat(s.nu - r.phi_c, r.gamma_hat, p, restitution_factor(s.e, s.mu_p, p, s.nu - r.phi_c),
                                          quasi_static_factor(s.mu_p, p));
   r.dominant = ph.dominant;
   r.pressure = ph.p_hat * k_n / s.d;
