@@ -149,10 +149,12 @@ TEST_CASE("chialvo fit: the friction law of a_qs is recovered from exact synthet
   const double expect = pressure_hat(0.63 - phc, 1.0 / std::sqrt(1e5), t, 1.0, quasi_static_factor(0.3, t)).p_hat * k_n;
   CHECK(evaluate(st, k_n, t).pressure == doctest::Approx(expect).epsilon(1e-14));
   CHECK(evaluate(st, k_n, t).pressure < evaluate(st, k_n, off).pressure);  // a_qs(0.3) < a_qs
-  // fewer than three frictions cannot determine the law; "single" is not a mode of a_qs
+  // fewer than three frictions cannot determine the law; only fixed and law are modes of a_qs
   CHECK_THROWS_AS(fit_pressure(synthetic(t, 0.0, 0.0, 7, {0.1, 1.0}), params{}, o), rheodem::domain_error);
-  o.a_qs = friction_law_fit::single;
-  CHECK_THROWS_AS(fit_pressure(s, params{}, o), rheodem::configuration_error);
+  for (friction_law_fit m : {friction_law_fit::single, friction_law_fit::end_points}) {
+    o.a_qs = m;
+    CHECK_THROWS_AS(fit_pressure(s, params{}, o), rheodem::configuration_error);
+  }
 }
 
 TEST_CASE("chialvo fit: noisy synthetic data are recovered within their standard errors") {

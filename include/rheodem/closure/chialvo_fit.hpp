@@ -96,8 +96,8 @@ struct pressure_fit_options {
   bool prefactors = true;  ///< a_qs, a_int, a_inertial
   bool exponents = false;  ///< exp_qs, exp_int, exp_inertial
   friction_law_fit phi_c = friction_law_fit::fixed;
-  /// a_qs(μ_p): fixed (the start's law, or none), end_points (a_qs_0; a_qs_mu_ref kept, > 0) or
-  /// law (a_qs_0 and a_qs_mu_ref; from a_qs_0 = a_qs/2, a_qs_mu_ref = 0.3 when the start has none)
+  /// a_qs(μ_p): fixed (the start's law, or none) or law (a_qs_0 and a_qs_mu_ref; from
+  /// a_qs_0 = a_qs/2, a_qs_mu_ref = 0.3 when the start has none)
   friction_law_fit a_qs = friction_law_fit::fixed;
   int max_iterations = 200;
   double tolerance = 1e-13;  ///< relative step size at which the iteration stops
@@ -356,16 +356,12 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
   if (opt.exponents) fit_detail::append(slots, {slot::exp_qs, slot::exp_int, slot::exp_inertial});
   fit_detail::add_law(slots, opt.phi_c, samples, slot::phi_c_single, slot::phi_c_0, slot::phi_c_inf, slot::phi_c_ref,
                       "phi_c");
-  if (opt.a_qs == friction_law_fit::single)
-    throw configuration_error("pressure_fit_options::a_qs = single: must be fixed, end_points or law (a_qs itself is one value)");
-  if (opt.a_qs != friction_law_fit::fixed) {  // a_qs_0 (and a_qs_mu_ref); a_qs is then the μ_p → ∞ value
-    const bool law = opt.a_qs == friction_law_fit::law;
+  if (opt.a_qs != friction_law_fit::fixed && opt.a_qs != friction_law_fit::law)
+    throw configuration_error("pressure_fit_options::a_qs: must be fixed or law");
+  if (opt.a_qs == friction_law_fit::law) {  // a_qs_0 and a_qs_mu_ref; a_qs is then the μ_p → ∞ value
     const double distinct = static_cast<double>(fit_detail::distinct_frictions(samples));
-    if (distinct < (law ? 3.0 : 2.0))
-      throw domain_error(law ? "distinct mu_p in the samples (a_qs law)" : "distinct mu_p in the samples (a_qs end points)",
-                         distinct, law ? ">= 3" : ">= 2");
-    slots.push_back(slot::a_qs_0);
-    if (law) slots.push_back(slot::a_qs_ref);
+    if (distinct < 3.0) throw domain_error("distinct mu_p in the samples (a_qs law)", distinct, ">= 3");
+    fit_detail::append(slots, {slot::a_qs_0, slot::a_qs_ref});
   }
   fit_detail::require_samples(samples, slots.size(), false);
   rheodem::detail::require_positive("max_iterations", opt.max_iterations);
@@ -376,7 +372,6 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
     p0.a_qs_0 = 0.5 * p0.a_qs;
     p0.a_qs_mu_ref = 0.3;
   }
-  if (opt.a_qs == friction_law_fit::end_points) rheodem::detail::require_positive("a_qs_mu_ref (a_qs end points)", p0.a_qs_mu_ref);
   for (slot s : slots)
     if (fit_detail::is_log(s)) rheodem::detail::require_positive(fit_detail::slot_name(s), fit_detail::field(p0, s));
 
@@ -591,25 +586,22 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
       } else if (dphi > 0.0) {
         d_phic = -(qf * p.a_qs * std::pow(dphi, p.exp_qs) / ph.p_hat) * p.exp_qs / dphi;
       }
+      // ln F = −β g w L with g = (D/D_0)^c, w = exp(−μ_p/μ_e), L = ln((1−e)/(1−e_ref)): its
+      // derivatives, below jamming and off e_ref only (F = 1 elsewhere)
+      double d_beta = 0, d_mu_e = 0, d_c = 0;
+      if (s.e != 0.0 && dphi < 0.0) {
+        const double g = restitution_distance_weight(dphi, p), wf = std::exp(-s.mu_p / p.restitution_mu_ref),
+                     L = std::log((1.0 - s.e) / (1.0 - p.e_ref));
+        d_beta = w_in * (-g * wf * L);
+        d_mu_e = w_in * (-p.restitution_exponent * g * L * wf * s.mu_p / p.restitution_mu_ref);  // per ln μ_e
+        d_c = w_in * std::log(F) * std::log(-dphi / p.restitution_distance_ref);      // ln F ln(D/D_0)
+      }
       for (Eigen::Index k = 0; k < m; ++k) {
         double v = 0;
         if (s.e != 0.0) switch (slots[static_cast<std::size_t>(k)]) {
-            // ln F = −β g w L with w = exp(−μ_p/μ_e), g = (D/D_0)^c, L = ln((1−e)/(1−e_ref))
-            case slot::restitution_exponent:
-              if (dphi < 0.0)
-                v = w_in * (-restitution_distance_weight(dphi, p) * std::exp(-s.mu_p / p.restitution_mu_ref) *
-                            std::log((1.0 - s.e) / (1.0 - p.e_ref)));
-              break;
-            case slot::restitution_mu_ref:  // per ln μ_e
-              if (dphi < 0.0) {
-                const double wf = std::exp(-s.mu_p / p.restitution_mu_ref), L = std::log((1.0 - s.e) / (1.0 - p.e_ref));
-                v = w_in * (-p.restitution_exponent * restitution_distance_weight(dphi, p) * L * wf * s.mu_p /
-                            p.restitution_mu_ref);
-              }
-              break;
-            case slot::restitution_distance_exponent:  // ∂ln F/∂c = ln F ln(D/D_0)
-              if (dphi < 0.0) v = w_in * std::log(F) * std::log(-dphi / p.restitution_distance_ref);
-              break;
+            case slot::restitution_exponent: v = d_beta; break;
+            case slot::restitution_mu_ref: v = d_mu_e; break;
+            case slot::restitution_distance_exponent: v = d_c; break;
             case slot::phi_c_restitution_slope: v = d_phic * (s.e - p.e_ref); break;
             default: break;
           }
