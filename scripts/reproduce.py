@@ -6,7 +6,8 @@
 Studies (default: all but heldout): op_nu, op_kstar, pte, fits, rop_kt, models, couette,
 couette_params, couette_op_nu (not in the quick preset); heldout (the closures' out-of-sample
 states, validation/heldout/design.csv), mu_i (μ(I) at imposed pressure) and op_e (training states
-at e = 0.5 and 0.9), op_mu (training states at μ_p = 0.05, 0.2, 0.3), only when named.
+at e = 0.5 and 0.9), op_mu (training states at μ_p = 0.05, 0.2, 0.3) and op_edge (training states
+at the friction, restitution and jamming edges: EDGE_STATES), only when named.
 Each DEM point runs one example program (build/examples/homogeneous_shear or couette_slice,
 `--json`) and its JSON result is cached under OUT/runs/: a killed sweep resumes where it stopped
 (points already done are not rerun; a point whose example supports --resume continues from its
@@ -31,6 +32,18 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # ---- presets --------------------------------------------------------------------------------
 # quick: minutes on 2 cores (small boxes, short strains): trends only.
 # full: the thesis' box (14 d), strains long enough for steady state (warmup 5, average 20).
+# op_edge (medium, full): (ν, μ_p, k*, e) training states where the held-out errors of
+# docs/validation.md §9 pointed — quasi-static at low friction (μ_p = 0 to 0.1, ν up to 0.65),
+# e = 0.5 and 0.9 just below and above φ_c at k* = 1e6 (one at 1e7), and dilute states at the
+# friction and restitution edges (μ_p = 0.05 and 0.25 at e = 0.9; e = 0.95).
+EDGE_STATES = ([(nu, mu, 1e5, 0.7) for mu in (0.0, 0.05, 0.1) for nu in (0.63, 0.64, 0.65)]
+               + [(0.64, 0.05, ks, 0.7) for ks in (1e4, 1e6)]
+               + [(nu, mu, 1e6, e) for e in (0.5, 0.9)
+                  for mu, nus in ((0.1, (0.61, 0.63)), (0.3, (0.59, 0.61)), (0.8, (0.57, 0.59))) for nu in nus]
+               + [(0.60, 0.3, 1e7, 0.9)]
+               + [(nu, mu, 1e5, 0.9) for mu in (0.05, 0.25) for nu in (0.48, 0.54)]
+               + [(0.50, mu, 1e5, 0.95) for mu in (0.1, 0.5)] + [(0.50, 0.25, 1e5, 0.5)])
+
 PRESETS = {
     "quick": dict(box=7, warmup=1.0, strain=3.0, nus=[0.45, 0.55, 0.60], mus=[0.1, 0.5, 1.0],
                   kstars=[1e5], kstar_sweep=[1e4, 1e5, 1e6], pte_nus=[0.45, 0.53, 0.58],
@@ -40,7 +53,8 @@ PRESETS = {
                   wall_shear_nus=[], wall_shear_box=6, wall_shear_time=10.0,  # couette_op_nu: none in quick
                   mu_i_box=6, mu_i_mus=[0.5], mu_i_Is=[0.05, 0.1, 0.2, 0.5],
                   e_nus=[0.45, 0.60], e_mus=[0.1], e_values=[0.5, 0.9],
-                  mid_mus=[0.3], mid_nus=[0.55, 0.60], mid_soft=[]),
+                  mid_mus=[0.3], mid_nus=[0.55, 0.60], mid_soft=[],
+                  edge_states=[(0.64, 0.05, 1e5, 0.7), (0.50, 0.1, 1e5, 0.95)]),
     # medium: what one session of this project can afford on 2 cores (about half an hour):
     # box 10 (~1200 particles), warm-up 3 + 12 averaged strain units, k* up to 1e6 (1e7 for Fig. 4.12).
     "medium": dict(box=10, warmup=3.0, strain=12.0, nus=[0.45, 0.50, 0.55, 0.58, 0.60, 0.62],
@@ -54,7 +68,8 @@ PRESETS = {
                    mu_i_box=8, mu_i_mus=[0.1, 0.5, 1.0], mu_i_Is=[0.03, 0.06, 0.12, 0.25, 0.5],
                    e_nus=[0.45, 0.52, 0.57, 0.60, 0.62], e_mus=[0.1, 0.5, 1.0], e_values=[0.5, 0.9],
                    mid_mus=[0.05, 0.2, 0.3], mid_nus=[0.50, 0.55, 0.58, 0.59, 0.60, 0.61, 0.62],
-                   mid_soft=[(nu, 0.3, ks, e) for e in (0.5, 0.9) for ks in (1e4, 1e6) for nu in (0.58, 0.60)]),
+                   mid_soft=[(nu, 0.3, ks, e) for e in (0.5, 0.9) for ks in (1e4, 1e6) for nu in (0.58, 0.60)],
+                   edge_states=EDGE_STATES),
     "full": dict(box=14, warmup=5.0, strain=20.0, nus=[0.45, 0.50, 0.55, 0.58, 0.60, 0.62],
                  mus=[0.1, 0.5, 1.0], kstars=[2.5e4, 1e5, 1e7], kstar_sweep=[1e4, 1e5, 1e6, 1e7],
                  pte_nus=[0.45, 0.53, 0.58, 0.60, 0.62], fit_nus=[0.45, 0.50, 0.55, 0.58, 0.60, 0.62],
@@ -66,7 +81,8 @@ PRESETS = {
                  mu_i_box=14, mu_i_mus=[0.1, 0.5, 1.0], mu_i_Is=[0.01, 0.03, 0.06, 0.12, 0.25, 0.5],
                  e_nus=[0.45, 0.52, 0.57, 0.60, 0.62], e_mus=[0.1, 0.5, 1.0], e_values=[0.5, 0.9],
                  mid_mus=[0.05, 0.2, 0.3], mid_nus=[0.50, 0.55, 0.58, 0.59, 0.60, 0.61, 0.62],
-                 mid_soft=[(nu, 0.3, ks, e) for e in (0.5, 0.9) for ks in (1e4, 1e6) for nu in (0.58, 0.60)]),
+                 mid_soft=[(nu, 0.3, ks, e) for e in (0.5, 0.9) for ks in (1e4, 1e6) for nu in (0.58, 0.60)],
+                 edge_states=EDGE_STATES),
 }
 
 
@@ -231,6 +247,17 @@ def study_op_mu(R, P):
 
 THESIS_TABLE_4_1 = {0.45: (0.529, 0.603), 0.53: (0.514, 0.570), 0.58: (0.508, 0.553), 0.60: (0.505, 0.550),
                     0.62: (0.503, 0.528)}
+
+
+def study_op_edge(R, P):
+    """Training states at the edges the held-out errors of docs/validation.md §9 pointed to after
+    op_mu (EDGE_STATES: quasi-static at μ_p ≤ 0.1, e ≠ 0.7 next to φ_c at k* ≥ 1e6, dilute states
+    at e = 0.9–0.95 and the friction ends); none of them is a held-out state."""
+    pts = list(P["edge_states"])
+    res = R.run_all("op_edge", "homogeneous_shear", [shear_args(P, nu, mu, ks, e) for nu, mu, ks, e in pts])
+    rows = [shear_row(nu, mu, ks, e, r) for (nu, mu, ks, e), r in zip(pts, res) if r]
+    write_csv(os.path.join(R.out, "op_edge.csv"), rows)
+    return rows
 
 
 def study_pte(R, P):
@@ -613,9 +640,9 @@ STUDIES = dict(op_nu=study_op_nu, op_kstar=study_op_kstar, pte=study_pte, fits=s
                rop_kt=study_rop_kt, models=study_models, couette=study_couette,
                couette_params=study_couette_params, couette_op_nu=study_couette_op_nu,
                heldout=study_heldout, mu_i=study_mu_i, op_e=study_op_e,
-               op_mu=study_op_mu)
+               op_mu=study_op_mu, op_edge=study_op_edge)
 # Run only when named: the held-out states are the closures' test, not part of a reproduction.
-ON_REQUEST = {"heldout", "mu_i", "op_e", "op_mu"}
+ON_REQUEST = {"heldout", "mu_i", "op_e", "op_mu", "op_edge"}
 
 
 # ---- the quick preset's trend checks (CI) -----------------------------------------------------
