@@ -4,7 +4,8 @@
 //   closure_table --model default|rop-kt|rop-fsm|ktgf|fsm|losert|mu-i|jop-kt|chialvo --nu NU --e E --mu MU
 //                 --gdot G [--op RHO|closure] [--pressure P] [--kstar K] [--alpha-visc A]
 //                 [--convention consistent|gdot2] [--restitution-exponent B] [--restitution-mu-ref M]
-//                 [--phi-c-slope S] [--restitution-distance-exponent C] [--json]
+//                 [--phi-c-slope S] [--restitution-distance-exponent C]
+//                 [--restitution-friction-shift A] [--restitution-friction-decay F] [--json]
 //   closure_table --sweep GMIN:GMAX:N --csv FILE --nu NU [...]
 //
 // Reduced shear units d = m = 1 (ρ_s = 6/π). KT-based models use the PTE steady temperature, or
@@ -36,7 +37,8 @@ const char* usage =
     "usage: closure_table --model default|rop-kt|rop-fsm|ktgf|fsm|losert|mu-i|jop-kt|chialvo --nu NU --e E --mu MU "
     "--gdot G [--op RHO|closure] [--temperature T] [--pressure P] [--kstar K] [--alpha-visc A] [--convention consistent|gdot2]\n"
     "       [--restitution-exponent B] [--restitution-mu-ref M] [--phi-c-slope S]\n"
-    "       [--restitution-distance-exponent C] [--json]\n"
+    "       [--restitution-distance-exponent C] [--restitution-friction-shift A]\n"
+    "       [--restitution-friction-decay F] [--json]\n"
     "       closure_table --sweep GMIN:GMAX:N --csv FILE --nu NU [--e E --mu MU --op RHO --pressure P --kstar K]\n"
     "  --model default  the closure that predicts best the DEM states no fit saw (now chialvo: needs\n"
     "                   --nu, --mu, --kstar; docs/validation.md section 9)\n"
@@ -54,12 +56,14 @@ const char* usage =
     "  --alpha-visc A   KTGF viscosity factor (2+A)/3, > -2 (default 1.3, thesis; MFIX 1.6; Lun 1)\n"
     "  --convention C   strain-rate invariant of the PTE: consistent (D:D) or gdot2 (thesis Table 4.1)\n"
     "  --restitution-exponent B, --restitution-mu-ref M   chialvo's restitution factor\n"
-    "                   ((1-e)/(1-e_ref))^(-B (D/0.15)^C exp(-mu_p/M)), D = phi_c - nu; default the calibrated\n"
-    "                   0.7391, 7.523; B = 0: off\n"
-    "  --restitution-distance-exponent C   its distance weight (default the calibrated 1.242; 0: one B)\n"
+    "                   ((1-e_eff)/(1-e_ref))^(-B (D/0.15)^C exp(-mu_p/M)), D = phi_c - nu; default the\n"
+    "                   calibrated B = 1.141 and M = 0 (no fade); B = 0: off\n"
+    "  --restitution-friction-shift A, --restitution-friction-decay F   its effective restitution\n"
+    "                   e_eff = e - A mu_p exp(-F mu_p) (default 1.5, 3; A = 0: e_eff = e)\n"
+    "  --restitution-distance-exponent C   its distance weight (default the calibrated 1.012; 0: one B)\n"
     "  --phi-c-slope S  chialvo's jamming point phi_c(mu_p) + S (e - e_ref), e_ref = 0.7 (default the calibrated\n"
-    "                   0.004637; 0: off; fit_closures --model chialvo --jamming-shift --restitution-distance\n"
-    "                   fits S, B, M, C)\n"
+    "                   0.002957; 0: off; fit_closures --model chialvo --a-qs law --exponents --joint fits\n"
+    "                   S, B, C with every other constant)\n"
     "  --sweep A:B:N    N log-spaced shear rates from A to B; every model's tau and p to --csv FILE\n"
     "  --json           print one JSON object on stdout";
 
@@ -185,6 +189,7 @@ int main(int argc, char** argv) {
   cli.flag("--model").flag("--nu").flag("--e").flag("--mu").flag("--gdot").flag("--op").flag("--pressure");
   cli.flag("--kstar").flag("--alpha-visc").flag("--convention").flag("--sweep").flag("--csv").flag("--temperature");
   cli.flag("--restitution-exponent").flag("--restitution-mu-ref").flag("--phi-c-slope").flag("--restitution-distance-exponent");
+  cli.flag("--restitution-friction-shift").flag("--restitution-friction-decay");
   cli.option("--json");
   cli.parse();
 
@@ -204,7 +209,11 @@ int main(int argc, char** argv) {
   in.pte.kt.alpha_visc = cli.get_double("--alpha-visc", 1.3, -2.0, 1e6, true, false);
   // chialvo's restitution dependence (closure/chialvo_sundaresan.hpp); defaults: the library's
   in.chialvo.restitution_exponent = cli.get_double("--restitution-exponent", in.chialvo.restitution_exponent, -10.0, 10.0);
-  in.chialvo.restitution_mu_ref = cli.get_double("--restitution-mu-ref", in.chialvo.restitution_mu_ref, 0.0, 1e6, true);
+  in.chialvo.restitution_mu_ref = cli.get_double("--restitution-mu-ref", in.chialvo.restitution_mu_ref, 0.0, 1e6);  // 0: no fade
+  in.chialvo.restitution_friction_shift =
+      cli.get_double("--restitution-friction-shift", in.chialvo.restitution_friction_shift, 0.0, 10.0);
+  in.chialvo.restitution_friction_decay =
+      cli.get_double("--restitution-friction-decay", in.chialvo.restitution_friction_decay, 0.0, 100.0);
   in.chialvo.phi_c_restitution_slope = cli.get_double("--phi-c-slope", in.chialvo.phi_c_restitution_slope, -1.0, 1.0);
   in.chialvo.restitution_distance_exponent =
       cli.get_double("--restitution-distance-exponent", in.chialvo.restitution_distance_exponent, -10.0, 10.0);

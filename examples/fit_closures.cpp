@@ -10,7 +10,8 @@
 //     closure::chialvo::calibrate, with the relative error of p and τ before and after; then
 //     optionally its restitution dependence on the rows at every e (closure::chialvo::fit_restitution):
 //     --restitution the factor's β, μ_e; --jamming-shift those and the slope of φ_c(μ_p, e),
-//     weighted by the DEM's p_err where every file has that column.
+//     weighted by the DEM's p_err where every file has that column. --joint instead fits every
+//     constant at once on the rows at every e (the default calibration, docs/physics.md).
 //
 //   * --model op-closure: the eight constants of the global order-parameter closure
 //     ρ(ν, μ_p, k*, e) (closure/order_parameter_closure.hpp) on the rows at every e, by
@@ -25,6 +26,7 @@
 //                [--phi-c auto|fixed|single|end-points|law] [--mu-c auto|fixed|single|end-points|law]
 //                [--a-qs fixed|law]
 //                [--exponents] [--mu-exponent] [--restitution] [--jamming-shift] [--restitution-distance]
+//                [--joint [--restitution-friction-shift A] [--restitution-friction-decay B]]
 //                [--rho-s R] [--d D] [--gdot G]
 //   fit_closures --model op-closure --csv FILE[,FILE...] [--unweighted]
 // FILE: a CSV with a header holding at least nu, mu, kstar, op and the tensor components
@@ -112,6 +114,10 @@ std::vector<std::string> csv_paths(const rheodem::cli::parser& args) {
   return out;
 }
 
+int write_chialvo(const std::vector<dem_state>& st, const chialvo::params& start, const chialvo::calibration& cal,
+                  const chialvo::fit_report* rest, const std::vector<dem_state>& all_e, double rho_s, double d,
+                  double gdot, bool joint);
+
 int run_chialvo(const rheodem::cli::parser& args) {
   const double e_sel = args.get_double("--e", 0.7, 0.0, 1.0, true, false);
   const double nu_min = args.get_double("--nu-min", 0.0, 0.0, 1.0), nu_max = args.get_double("--nu-max", 1.0, 0.0, 1.0);
@@ -155,11 +161,29 @@ int run_chialvo(const rheodem::cli::parser& args) {
   start.restitution_exponent = 0.0;  // the main calibration is at e = --e: no restitution dependence
   start.phi_c_restitution_slope = 0.0;
   start.e_ref = e_sel;
+  // --joint: every constant at once on the rows at every e, weighted by p_err, with the effective
+  // restitution e_eff = e - a_f mu_p exp(-b_f mu_p) (F != 1 at e_ref, so no main fit at e_ref alone);
+  // otherwise e_eff = e, as the sequential fits assume.
+  const bool joint = args.has("--joint");
+  if (joint && (args.has("--restitution") || args.has("--jamming-shift") || args.has("--restitution-distance")))
+    throw rheodem::configuration_error("--joint fits the restitution terms itself: drop --restitution, --jamming-shift "
+                                       "and --restitution-distance");
+  start.restitution_friction_shift = joint ? args.get_double("--restitution-friction-shift", 1.5, 0.0, 10.0) : 0.0;
+  start.restitution_friction_decay = args.get_double("--restitution-friction-decay", 3.0, 0.0, 100.0);
+  start.restitution_mu_ref = 0.0;  // no fade unless fit_restitution fits one
+  if (joint) {
+    if (!have_p_err) throw rheodem::configuration_error("--joint needs a p_err column in every file (the weights)");
+    std::vector<chialvo::sample> all;
+    for (const auto& x : all_e) all.push_back(chialvo::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, x.e, x.p_err));
+    popt.restitution = popt.restitution_distance = popt.jamming_slope = popt.weighted = true;
+    start.restitution_exponent = 1.0;
+    const auto cal = chialvo::calibrate(all, start, popt, fopt);
+    return write_chialvo(all_e, start, cal, nullptr, all_e, rho_s, d, gdot, true);
+  }
   const auto cal = chialvo::calibrate(samples, start, popt, fopt);
   // --restitution: β and μ_e of the restitution factor on the states at every e, the rest kept;
   // --jamming-shift: with the slope of φ_c(μ_p, e), weighted by p_err where every file has it
   std::optional<chialvo::fit_report> rest;
-  chialvo::params fitted = cal.fitted;
   if (args.has("--restitution-distance") && !args.has("--restitution") && !args.has("--jamming-shift"))
     throw rheodem::configuration_error("--restitution-distance needs --restitution or --jamming-shift");
   if (args.has("--restitution") || args.has("--jamming-shift")) {
@@ -171,12 +195,20 @@ int run_chialvo(const rheodem::cli::parser& args) {
     for (const auto& x : all_e)
       all.push_back(chialvo::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, x.e, ropt.weighted ? x.p_err : 0.0));
     rest = chialvo::fit_restitution(all, cal.fitted, ropt);
-    fitted = rest->fitted;
   }
+  return write_chialvo(st, start, cal, rest ? &*rest : nullptr, all_e, rho_s, d, gdot, false);
+}
+
+/// The chialvo report: the fits, the constants, the errors on `st` before and after.
+int write_chialvo(const std::vector<dem_state>& st, const chialvo::params& start, const chialvo::calibration& cal,
+                  const chialvo::fit_report* rest, const std::vector<dem_state>& all_e, double rho_s, double d,
+                  double gdot, bool joint) {
+  const chialvo::params& fitted = rest ? rest->fitted : cal.fitted;
   const auto e0 = chialvo::model_errors(st, start, rho_s, d, gdot), e1 = chialvo::model_errors(st, fitted, rho_s, d, gdot);
   const auto &m0 = e0.predicted, &m1 = e1.predicted;
   rheodem::io::json_writer j(std::cout);
   j.begin_object().value("model", "chialvo").value("samples", st.size());
+  if (joint) j.value("joint", true);
   write_report(j, "pressure_fit", cal.pressure);
   write_report(j, "friction_fit", cal.friction);
   if (rest) {
@@ -197,13 +229,15 @@ int run_chialvo(const rheodem::cli::parser& args) {
       .value("restitution_mu_ref", q.restitution_mu_ref).value("phi_c_restitution_slope", q.phi_c_restitution_slope)
       .value("restitution_distance_exponent", q.restitution_distance_exponent)
       .value("restitution_distance_ref", q.restitution_distance_ref)
+      .value("restitution_friction_shift", q.restitution_friction_shift)
+      .value("restitution_friction_decay", q.restitution_friction_decay)
       .end_object();
   write_errors(j, "errors_start", e0);
   write_errors(j, "errors_fitted", e1);
   j.begin_array("states");
   for (std::size_t i = 0; i < st.size(); ++i)
     j.begin_object().value("nu", st[i].nu).value("mu", st[i].mu).value("kstar", st[i].kstar)
-        .value("p", st[i].p).value("tau", st[i].tau).value("p_start", m0[i].first).value("tau_start", m0[i].second)
+        .value("e", st[i].e).value("p", st[i].p).value("tau", st[i].tau).value("p_start", m0[i].first).value("tau_start", m0[i].second)
         .value("p_fitted", m1[i].first).value("tau_fitted", m1[i].second).end_object();
   j.end_array().end_object();
   return 0;
@@ -221,6 +255,9 @@ int run_op_closure(const rheodem::cli::parser& args) {
     const bool has_e = t.has("e"), has_err = t.has("op_err");
     for (std::size_t i = 0; i < nu.size(); ++i) {
       const double e = has_e ? t.column("e")[i] : 0.7;
+      // frictionless states: no contact sticks, so ρ = 0 there, as the closure's plateau gives
+      // exactly (ρ_max(0) = 0); they hold nothing to fit on ln ρ
+      if (mu[i] == 0.0) continue;
       if (!seen.insert({nu[i], mu[i], ks[i], e}).second) continue;
       st.push_back({nu[i], mu[i], ks[i], e, op[i], has_err ? t.column("op_err")[i] : 0.0});
     }
@@ -341,6 +378,11 @@ int main(int argc, char** argv) {
                    "                     file has that column\n"
                    "  --restitution-distance   with either: also the exponent c of beta (D/D0)^c, D = phi_c - nu\n"
                    "                     (restitution_distance_exponent; D0 = restitution_distance_ref = 0.15)\n"
+                   "  --joint            instead: every constant at once (with beta, c and s) on the rows at every e,\n"
+                   "                     weighted by p_err, with the effective restitution e_eff = e - a_f mu_p\n"
+                   "                     exp(-b_f mu_p) in the restitution factor (the library's default calibration)\n"
+                   "  --restitution-friction-shift A, --restitution-friction-decay B   a_f, b_f of --joint\n"
+                   "                     (default 1.5, 3; A = 0: e_eff = e)\n"
                    "  --rho-s R, --d D, --gdot G   units of the CSV (default 6/pi, 1, 1: the shear scene)\n"
                    "--model op-closure: the eight constants of the global order-parameter closure rho(nu, mu_p,\n"
                    "  k*, e) (closure/order_parameter_closure.hpp) on columns nu, mu, kstar, op, op_err [, e] of\n"
@@ -350,6 +392,7 @@ int main(int argc, char** argv) {
                    "  friction, weighted by the standard errors, on columns mu, I, mu_eff, phi [, mu_eff_err, phi_err]\n"
                    "  (pressure-controlled homogeneous shear: scripts/reproduce.py mu_i).");
   args.flag("--csv").flag("--model").flag("--e").flag("--nu-min").flag("--nu-max").flag("--phi-c").flag("--mu-c").flag("--a-qs");
+  args.flag("--restitution-friction-shift").flag("--restitution-friction-decay").option("--joint");
   args.flag("--rho-s").flag("--d").flag("--gdot").option("--json").option("--exponents").option("--mu-exponent")
       .option("--restitution").option("--jamming-shift").option("--restitution-distance").option("--unweighted");
   args.parse();

@@ -433,8 +433,8 @@ HELDOUT_MODELS = [  # (column tag, closure_table --model, DEM inputs)
     ("chialvo", "chialvo", ()), ("ktgf", "ktgf", ()), ("jop_kt", "jop-kt", ()), ("losert", "losert", ()),
     ("fsm", "fsm", ()), ("rop_kt", "rop-kt", ("op",)), ("rop_fsm", "rop-fsm", ("op",)),
     ("rop_kt_demT", "rop-kt", ("op", "T")), ("mu_i", "mu-i", ("p",)),
-    # Chialvo variant (closure_table flags): without its restitution terms (factor and φ_c shift;
-    # the distance weight then has nothing to scale)
+    # Chialvo variant (closure_table flags): without its restitution terms (factor, with its
+    # effective restitution, and φ_c shift; the distance weight then has nothing to scale)
     ("chialvo_e_indep", "chialvo", ()),
     # the ROP models with rho from the global OP closure (closure/order_parameter_closure.hpp,
     # constants fitted on the training states: op_closure_fit): no DEM input
@@ -445,7 +445,7 @@ HELDOUT_EXTRA = {"chialvo_e_indep": ["--restitution-exponent", 0, "--phi-c-slope
                  "rop_kt_op_closure": ["--op", "closure"], "rop_fsm_op_closure": ["--op", "closure"]}
 # the tag whose row carries the closure's own rho prediction (column op_<tag>, quantity "op")
 OP_CLOSURE_TAG = "rop_kt_op_closure"
-CHIALVO_TRAINING = ["op_nu", "op_kstar", "models", "rop_kt", "op_e", "op_mu"]  # every training study, all e
+CHIALVO_TRAINING = ["op_nu", "op_kstar", "models", "rop_kt", "op_e", "op_mu", "op_edge"]  # every training study, all e
 REGIME_BAND = (0.02, 0.01)  # inertial below φ_c − 0.02, quasi-static above φ_c + 0.01
 
 
@@ -461,14 +461,14 @@ def heldout_regime(nu, mu):
 
 def chialvo_fit(R):
     """The Chialvo closure's calibration by the library (fit_closures --model chialvo --a-qs law
-    --jamming-shift --restitution-distance) on the committed training CSVs only, kept as OUT/chialvo_fit.json: the
+    --exponents --joint) on the committed training CSVs only, kept as OUT/chialvo_fit.json: the
     constants the defaults are (tests/closure/test_chialvo_fit.cpp pins them to this fit)."""
     files = [os.path.join(R.out, f + ".csv") for f in CHIALVO_TRAINING]
     if not all(os.path.exists(f) for f in files):
         print("[heldout] chialvo_fit left out: a training CSV is missing", file=sys.stderr)
         return
     p = subprocess.run([example("fit_closures", R.build), "--model", "chialvo", "--csv", ",".join(files),
-                        "--a-qs", "law", "--jamming-shift", "--restitution-distance"], capture_output=True, text=True)
+                        "--a-qs", "law", "--exponents", "--joint"], capture_output=True, text=True)
     if p.returncode != 0:
         raise RuntimeError(f"fit_closures --model chialvo failed: {p.stderr.strip()}")
     fit = json.loads(p.stdout)

@@ -79,7 +79,7 @@ def _fit_chialvo(tables, **options):
     e_filter = options.get("e_filter", 0.7)
     e = np.concatenate([np.asarray(t["e"], dtype=np.float64) if "e" in t else np.full(len(t["nu"]), e_filter)
                         for t in tables])
-    # p_err weights jamming_shift where every table has it, as every file must in the example
+    # p_err weights jamming_shift and joint where every table has it, as every file must in the example
     if "p_err" not in options and all("p_err" in t for t in tables):
         options["p_err"] = np.concatenate([np.asarray(t["p_err"], dtype=np.float64) for t in tables])
     return _core.chialvo_calibrate(**cols, e=e, **options)
@@ -94,7 +94,8 @@ def fit_closures(table, model="op", **options):
     model="chialvo": ``table`` a dict or a list of dicts (the files of ``--csv A,B``) with nu, mu,
       kstar, p, tau (and e); ``options`` are chialvo_calibrate's keywords (the example's flags:
       e_filter = --e, nu_min, nu_max, phi_c, mu_c, exponents, mu_exponent, rho_s, d, gdot,
-      restitution, jamming_shift; p_err is taken from the tables when every one has that column).
+      restitution, jamming_shift, restitution_distance, a_qs, joint, restitution_friction_shift,
+      restitution_friction_decay; p_err is taken from the tables when every one has that column).
     """
     if model == "chialvo":
         return _fit_chialvo(table, **options)

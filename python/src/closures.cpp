@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -302,6 +303,7 @@ void bind_params(py::module_& m) {
   RHEODEM_CH(mu_c_ref); RHEODEM_CH(dmu); RHEODEM_CH(I0); RHEODEM_CH(mu_exponent); RHEODEM_CH(strain_rate_floor);
   RHEODEM_CH(e_ref); RHEODEM_CH(restitution_exponent); RHEODEM_CH(restitution_mu_ref);
   RHEODEM_CH(phi_c_restitution_slope); RHEODEM_CH(restitution_distance_exponent); RHEODEM_CH(restitution_distance_ref);
+  RHEODEM_CH(restitution_friction_shift); RHEODEM_CH(restitution_friction_decay);
 #undef RHEODEM_CH
 }
 
@@ -705,7 +707,19 @@ void bind_fsm_losert_mui_chialvo(py::module_& m) {
   }, "delta_phi"_a, "gamma_hat"_a, "params"_a = py::none(), "mu_p"_a = py::none(),
      "Blended dimensionless pressure p_hat; dominant = index into CHIALVO_REGIMES. With mu_p, the "
      "quasi-static asymptote has the friction law a_qs(mu_p) (params.a_qs_0, a_qs_mu_ref) as in "
-     "chialvo_evaluate; without it, params.a_qs (the mu_p -> infinity value of that law).");
+     "chialvo_evaluate; without it, params.a_qs (the mu_p -> infinity value of that law). The inertial "
+     "asymptote is without the restitution factor (chialvo_restitution_factor), which chialvo_evaluate applies.");
+  m.def("chialvo_restitution_factor", [](py::object e, py::object mu_p, py::object delta_phi,
+                                         std::optional<rc::chialvo::params> p) {
+    const auto cp = or_default(p);
+    batch b({scalar(e, "e"), scalar(mu_p, "mu_p"), scalar(delta_phi, "delta_phi")});
+    auto out = b.scalar_out();
+    b.each([&](std::size_t i) { put(out, i, rc::chialvo::restitution_factor(b.s(0, i), b.s(1, i), cp, b.s(2, i))); });
+    return b.finish(out);
+  }, "e"_a, "mu_p"_a, "delta_phi"_a = std::numeric_limits<double>::quiet_NaN(), "params"_a = py::none(),
+     "Restitution factor F(e, mu_p, delta_phi) of the inertial asymptote, with the effective restitution "
+     "e_eff = e - a_f mu_p exp(-b_f mu_p) (params.restitution_friction_shift, _decay); delta_phi = nu - phi_c "
+     "(NaN: at the reference distance of the distance weight).");
   m.attr("CHIALVO_REGIMES") = py::make_tuple(rc::chialvo::regime_name(rc::chialvo::regime::quasi_static),
                                              rc::chialvo::regime_name(rc::chialvo::regime::intermediate),
                                              rc::chialvo::regime_name(rc::chialvo::regime::inertial));

@@ -109,7 +109,7 @@ std::vector<Eigen::Matrix3d> to_tensors(const py::handle& obj, const char* name,
 // ---- results as dicts --------------------------------------------------------------------------
 
 /// The fields of chialvo::params in fit_closures' "params" object (its order).
-constexpr std::array<std::pair<const char*, double ch::params::*>, 24> chialvo_fields{{
+constexpr std::array<std::pair<const char*, double ch::params::*>, 26> chialvo_fields{{
     {"phi_c_0", &ch::params::phi_c_0}, {"phi_c_inf", &ch::params::phi_c_inf},
     {"phi_c_mu_ref", &ch::params::phi_c_mu_ref}, {"phi_c_override", &ch::params::phi_c_override},
     {"a_qs", &ch::params::a_qs}, {"exp_qs", &ch::params::exp_qs}, {"a_qs_0", &ch::params::a_qs_0},
@@ -123,6 +123,8 @@ constexpr std::array<std::pair<const char*, double ch::params::*>, 24> chialvo_f
     {"phi_c_restitution_slope", &ch::params::phi_c_restitution_slope},
     {"restitution_distance_exponent", &ch::params::restitution_distance_exponent},
     {"restitution_distance_ref", &ch::params::restitution_distance_ref},
+    {"restitution_friction_shift", &ch::params::restitution_friction_shift},
+    {"restitution_friction_decay", &ch::params::restitution_friction_decay},
 }};
 
 py::dict to_dict(const ch::params& p) {
@@ -227,7 +229,7 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
                            const std::string& phi_c, const std::string& mu_c, bool exponents, bool mu_exponent,
                            double rho_s, double d, double gdot, const std::optional<ch::params>& start_,
                            bool restitution, const py::object& p_err_, bool jamming_shift, const std::string& a_qs,
-                           bool restitution_distance) {
+                           bool restitution_distance, bool joint, double friction_shift, double friction_decay) {
   using rheodem::detail::require_closed;
   // the example's flag ranges: --e in (0, 1], --nu-min/--nu-max in [0, 1], --rho-s, --d, --gdot in (0, 1e30]
   rheodem::detail::require_half_open("e_filter", e_filter, 0.0, 1.0);
@@ -236,6 +238,8 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
   rheodem::detail::require_half_open("rho_s", rho_s, 0.0, 1e30);
   rheodem::detail::require_half_open("d", d, 0.0, 1e30);
   rheodem::detail::require_half_open("gdot", gdot, 0.0, 1e30);
+  require_closed("restitution_friction_shift", friction_shift, 0.0, 10.0);  // the example's ranges
+  require_closed("restitution_friction_decay", friction_decay, 0.0, 100.0);
   const auto [nu, mu, ks, p, tau] =
       to_columns<5>({{{nu_, "nu"}, {mu_, "mu"}, {kstar_, "kstar"}, {p_, "p"}, {tau_, "tau"}}});
   column e(nu.size(), e_filter);
@@ -269,13 +273,32 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
   ch::friction_fit_options fopt;
   fopt.exponent = mu_exponent;
   fopt.mu_c = law_mode(mu_c, "mu_c", mus.size());
-  // as the example: the calibration at e = e_filter, without a restitution factor
+  // as the example: the calibration at e = e_filter, without a restitution factor; joint: every
+  // constant at once on the rows at every e, with the effective restitution's friction shift
   ch::params start = start_ ? *start_ : ch::params{};
-  if (!start_) start.restitution_exponent = 0.0, start.phi_c_restitution_slope = 0.0, start.e_ref = e_filter;
+  if (!start_) {
+    start.restitution_exponent = joint ? 1.0 : 0.0, start.phi_c_restitution_slope = 0.0, start.e_ref = e_filter;
+    start.restitution_friction_shift = joint ? friction_shift : 0.0;
+    start.restitution_friction_decay = friction_decay;
+    start.restitution_mu_ref = 0.0;
+  }
+  if (joint && (restitution || jamming_shift || restitution_distance))
+    throw py::value_error("joint fits the restitution terms itself: drop restitution, jamming_shift and "
+                          "restitution_distance (as --joint)");
+  if (joint && p_err_.is_none()) throw py::value_error("joint needs p_err (the weights; as --joint)");
+  std::vector<ch::sample> joint_samples;
+  if (joint) {
+    for (const auto& x : all_e)
+      at_element(x.row, nu.size(), [&] {
+        joint_samples.push_back(ch::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, x.e, x.p_err));
+      });
+    popt.restitution = popt.restitution_distance = popt.jamming_slope = popt.weighted = true;
+    st = all_e;  // the report's states and errors: every row
+  }
   ch::calibration cal;
   {
     py::gil_scoped_release nogil;
-    cal = ch::calibrate(samples, start, popt, fopt);
+    cal = ch::calibrate(joint ? joint_samples : samples, start, popt, fopt);
   }
   std::optional<ch::fit_report> rest;
   ch::params fitted = cal.fitted;
@@ -299,6 +322,7 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
   py::dict r;
   r["model"] = "chialvo";
   r["samples"] = st.size();
+  if (joint) r["joint"] = true;
   r["pressure_fit"] = to_dict(cal.pressure);
   r["friction_fit"] = to_dict(cal.friction);
   if (rest) {
@@ -312,7 +336,7 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
   r["errors_fitted"] = model_errors(st, fitted, rho_s, d, gdot, m1);
   py::list states;
   for (std::size_t i = 0; i < st.size(); ++i)
-    states.append(py::dict("nu"_a = st[i].nu, "mu"_a = st[i].mu, "kstar"_a = st[i].kstar, "p"_a = st[i].p,
+    states.append(py::dict("nu"_a = st[i].nu, "mu"_a = st[i].mu, "kstar"_a = st[i].kstar, "e"_a = st[i].e, "p"_a = st[i].p,
                            "tau"_a = st[i].tau, "p_start"_a = m0[i].first, "tau_start"_a = m0[i].second,
                            "p_fitted"_a = m1[i].first, "tau_fitted"_a = m1[i].second));
   r["states"] = states;
@@ -360,7 +384,8 @@ void init_fits(py::module_& m) {
         py::kw_only(), "e_filter"_a = 0.7, "nu_min"_a = 0.0, "nu_max"_a = 1.0, "phi_c"_a = "auto", "mu_c"_a = "auto",
         "exponents"_a = false, "mu_exponent"_a = false, "rho_s"_a = 6.0 / std::numbers::pi, "d"_a = 1.0,
         "gdot"_a = 1.0, "start"_a = py::none(), "restitution"_a = false, "p_err"_a = py::none(),
-        "jamming_shift"_a = false, "a_qs"_a = "fixed", "restitution_distance"_a = false,
+        "jamming_shift"_a = false, "a_qs"_a = "fixed", "restitution_distance"_a = false, "joint"_a = false,
+        "restitution_friction_shift"_a = 1.5, "restitution_friction_decay"_a = 3.0,
         "Calibrate the Chialvo-Sundaresan closure on DEM states (closure::chialvo::calibrate), as fit_closures "
         "--model chialvo: rows with e == e_filter (all rows when e is None) and nu_min <= nu <= nu_max, a repeated "
         "(nu, mu, kstar, e) once. phi_c, mu_c: 'auto' | 'fixed' | 'single' | 'end-points' | 'law'; a_qs: 'fixed' | "
@@ -370,7 +395,10 @@ void init_fits(py::module_& m) {
         "at every e: restitution_fit, restitution_samples, errors_all_e_without_restitution, errors_all_e_fitted; "
         "jamming_shift=True (--jamming-shift) fits the factor and the slope of phi_c(mu_p, e) there, weighted by "
         "p_err (the DEM's standard errors of p) when given; restitution_distance=True (--restitution-distance) "
-        "adds the exponent c of the distance weight (D/D0)^c of beta.");
+        "adds the exponent c of the distance weight (D/D0)^c of beta. joint=True (--joint) instead fits every "
+        "constant at once (with beta, c and the slope) on the rows at every e, weighted by p_err (required), with "
+        "the effective restitution e_eff = e - a_f mu_p exp(-b_f mu_p) (restitution_friction_shift a_f, "
+        "restitution_friction_decay b_f): the library's default calibration.");
   m.def("mu_i_fit", [](const py::object& I_, const py::object& mu_, const py::object& phi_, const py::object& mu_err_,
                        const py::object& phi_err_) {
     const auto [I, mu] = to_columns<2>({{{I_, "I"}, {mu_, "mu"}}});

@@ -56,7 +56,9 @@ std::vector<sample> synthetic(const params& p, double noise_p, double noise_mu, 
         s.nu = nu;
         s.mu_p = mu_p;
         s.gamma_hat = 1.0 / std::sqrt(ks);
-        s.p_hat = pressure_hat(nu - jamming_fraction(mu_p, p), s.gamma_hat, p, 1.0, quasi_static_factor(mu_p, p)).p_hat *
+        // at e_ref (s.e = 0), with the restitution factor the effective restitution gives there
+        const double dphi = nu - jamming_fraction(mu_p, p);
+        s.p_hat = pressure_hat(dphi, s.gamma_hat, p, sample_restitution_factor(s, p, dphi), quasi_static_factor(mu_p, p)).p_hat *
                   std::exp(noise_p * rng.normal(c++));
         s.friction = stress_ratio(mu_p, s.gamma_hat / std::sqrt(s.p_hat), p) + noise_mu * rng.normal(c++);
         out.push_back(s);
@@ -68,7 +70,10 @@ double truth_value(const params& t, const std::string& name) {
   const std::map<std::string, double> v = {
       {"a_qs", t.a_qs}, {"a_int", t.a_int}, {"a_inertial", t.a_inertial}, {"phi_c_0", t.phi_c_0},
       {"phi_c_inf", t.phi_c_inf}, {"phi_c_mu_ref", t.phi_c_mu_ref}, {"mu_c_0", t.mu_c_0}, {"mu_c_inf", t.mu_c_inf},
-      {"mu_c_ref", t.mu_c_ref}, {"dmu", t.dmu}, {"I0", t.I0}, {"a_qs_0", t.a_qs_0}, {"a_qs_mu_ref", t.a_qs_mu_ref}};
+      {"mu_c_ref", t.mu_c_ref}, {"dmu", t.dmu}, {"I0", t.I0}, {"a_qs_0", t.a_qs_0}, {"a_qs_mu_ref", t.a_qs_mu_ref},
+      {"exp_qs", t.exp_qs}, {"exp_int", t.exp_int}, {"exp_inertial", t.exp_inertial},
+      {"restitution_exponent", t.restitution_exponent}, {"restitution_distance_exponent", t.restitution_distance_exponent},
+      {"phi_c_restitution_slope", t.phi_c_restitution_slope}};
   return v.at(name);
 }
 
@@ -108,7 +113,8 @@ TEST_CASE("chialvo fit: exact synthetic data give back the constants (from the d
   CHECK(c.pressure.iterations < 100);
   // the fitted parameter set is the model itself: pressure_hat and stress_ratio reproduce the data
   for (const auto& x : s) {
-    const double ph = pressure_hat(x.nu - jamming_fraction(x.mu_p, c.fitted), x.gamma_hat, c.fitted, 1.0,
+    const double dphi = x.nu - jamming_fraction(x.mu_p, c.fitted);
+    const double ph = pressure_hat(dphi, x.gamma_hat, c.fitted, sample_restitution_factor(x, c.fitted, dphi),
                                    quasi_static_factor(x.mu_p, c.fitted)).p_hat;
     CHECK(ph == doctest::Approx(x.p_hat).epsilon(1e-10));
     CHECK(stress_ratio(x.mu_p, x.gamma_hat / std::sqrt(x.p_hat), c.fitted) == doctest::Approx(x.friction).epsilon(1e-10));
@@ -194,11 +200,13 @@ TEST_CASE("chialvo fit: single phi_c and mu_c for one friction, and fitted expon
   po.exponents = true;
   friction_fit_options fo;
   fo.exponent = true;  // truth has mu_exponent = 1
-  const calibration c = calibrate(one, params{}, po, fo);
+  params start{};  // from the paper's exponents to truth's (the defaults' fitted ones)
+  start.exp_qs = 2.0 / 3.0, start.exp_int = 0.5, start.exp_inertial = 2.0;
+  const calibration c = calibrate(one, start, po, fo);
   CHECK(c.fitted.phi_c_override == doctest::Approx(jamming_fraction(0.5, t)).epsilon(1e-9));
-  CHECK(c.fitted.exp_qs == doctest::Approx(2.0 / 3.0).epsilon(1e-8));
-  CHECK(c.fitted.exp_int == doctest::Approx(0.5).epsilon(1e-8));
-  CHECK(c.fitted.exp_inertial == doctest::Approx(2.0).epsilon(1e-8));
+  CHECK(c.fitted.exp_qs == doctest::Approx(t.exp_qs).epsilon(1e-8));
+  CHECK(c.fitted.exp_int == doctest::Approx(t.exp_int).epsilon(1e-8));
+  CHECK(c.fitted.exp_inertial == doctest::Approx(t.exp_inertial).epsilon(1e-8));
   CHECK(c.fitted.mu_exponent == doctest::Approx(1.0).epsilon(1e-8));
   CHECK(c.fitted.mu_c_0 == doctest::Approx(critical_friction(0.5, t)).epsilon(1e-8));
   CHECK(c.fitted.mu_c_inf == c.fitted.mu_c_0);
@@ -262,68 +270,79 @@ TEST_CASE("chialvo fit: dem_sample converts a shear-scene state to the model's v
 
 namespace {
 
-// The committed medium-preset DEM states used for the default constants (docs/physics.md):
-// op_nu, op_kstar, models, rop_kt and op_mu at e = 0.7, each (ν, μ_p, k*) once.
-/// The training states of validation/medium: at e = 0.7 (the main calibration), or at every e
-/// with op_e.csv too (the restitution terms'), each sample carrying its e (and the DEM's relative
-/// standard error of p, which weights the restitution fit).
-std::vector<sample> committed_dem_samples(bool every_e = false) {
+/// The training states of validation/medium used for the default constants (docs/physics.md):
+/// op_nu, op_kstar, models, rop_kt, op_e, op_mu and op_edge in the order of scripts/reproduce.py,
+/// each (ν, μ_p, k*, e) once, each sample with its e and the DEM's relative standard error of p
+/// (the weights).
+std::vector<sample> committed_dem_samples() {
   std::vector<sample> out;
   std::set<std::tuple<double, double, double, double>> seen;
-  std::vector<const char*> files{"op_nu.csv", "op_kstar.csv", "models.csv", "rop_kt.csv", "op_mu.csv"};
-  if (every_e) files.push_back("op_e.csv");
-  for (const char* f : files)
+  for (const char* f : {"op_nu.csv", "op_kstar.csv", "models.csv", "rop_kt.csv", "op_e.csv", "op_mu.csv", "op_edge.csv"})
     for (const auto& row : rheodem::testing::training_csv_rows(f)) {
       const double e = row.at("e");
-      if (!every_e && std::abs(e - 0.7) > 1e-12) continue;
       if (!seen.insert({row.at("nu"), row.at("mu"), row.at("kstar"), e}).second) continue;
       out.push_back(dem_sample(row.at("nu"), row.at("mu"), row.at("kstar"), row.at("p"), row.at("tau"),
-                               6.0 / std::numbers::pi, 1.0, 1.0, every_e ? e : 0.0, every_e ? row.at("p_err") : 0.0));
+                               6.0 / std::numbers::pi, 1.0, 1.0, e, row.at("p_err")));
     }
   return out;
 }
 
+/// The default calibration's options (fit_closures --model chialvo --a-qs law --exponents --joint).
+pressure_fit_options joint_p() {
+  pressure_fit_options o;
+  o.phi_c = friction_law_fit::law;
+  o.a_qs = friction_law_fit::law;
+  o.exponents = true;
+  o.restitution = o.restitution_distance = o.jamming_slope = o.weighted = true;
+  return o;
+}
+
 }  // namespace
 
-TEST_CASE("chialvo fit: the default constants are the calibration on the committed DEM data") {
+TEST_CASE("chialvo fit: the default constants are the joint calibration on the committed training states") {
   // The defaults of chialvo::params were produced by this calibration (fit_closures --model
-  // chialvo --a-qs law on the same files, started from the constants before them), written with
-  // 4 significant digits. Started from the defaults themselves the fit stops up to 0.2 % away
-  // (a_qs_0 rests on its bound 0), far inside the standard errors; doctest's epsilon(5e-4) is
-  // relative to 1 + |value|, so for these O(0.1–1) constants it is ≈ 6e-4 to 1e-3 absolute,
-  // which that allows. A change of the data or of the fit shows up here.
+  // chialvo --a-qs law --exponents --joint on the same files): every constant at once on the 143
+  // training states at e = 0.5–0.95, weighted by the DEM's p_err and a model scatter, written with
+  // 4 significant digits. The fit does not depend on its start (from the defaults or from the
+  // constants before them it stops within 1e-7 of the same point), so the rounding, ≤ 5e-4
+  // relative, is what the check allows. A change of the data or of the fit shows up here.
   const auto s = committed_dem_samples();
-  CHECK(s.size() == 71);
+  CHECK(s.size() == 143);
   const params d{};
-  pressure_fit_options o = law_p();
-  o.a_qs = friction_law_fit::law;
-  const calibration c = calibrate(s, d, o, law_mu());
-  const std::map<std::string, double> defaults = {
-      {"a_qs", d.a_qs}, {"a_int", d.a_int}, {"a_inertial", d.a_inertial}, {"phi_c_0", d.phi_c_0},
-      {"phi_c_inf", d.phi_c_inf}, {"phi_c_mu_ref", d.phi_c_mu_ref}, {"mu_c_0", d.mu_c_0}, {"mu_c_inf", d.mu_c_inf},
-      {"mu_c_ref", d.mu_c_ref}, {"dmu", d.dmu}, {"I0", d.I0}, {"a_qs_mu_ref", d.a_qs_mu_ref}};
-  REQUIRE(c.pressure.values.size() == 8);
+  const calibration c = calibrate(s, d, joint_p(), law_mu());
+  REQUIRE(c.pressure.values.size() == 14);
+  REQUIRE(c.friction.values.size() == 5);
   for (const auto* rep : {&c.pressure, &c.friction})
     for (const auto& v : rep->values) {
       CAPTURE(v.name);
-      if (v.name == "a_qs_0")  // on its bound 0 (its standard error is 0.016): absolutely
-        CHECK(std::abs(v.value - d.a_qs_0) < 1e-6);
-      else
-        CHECK(v.value == doctest::Approx(defaults.at(v.name)).epsilon(5e-4));
+      CAPTURE(v.value);
+      CHECK(std::abs(v.value / truth_value(d, v.name) - 1.0) < 5e-4);
     }
-  // the fit quality quoted in docs/physics.md (rms relative error of p̂ and of μ)
-  CHECK(c.pressure.rms_relative_error == doctest::Approx(0.0864).epsilon(0.01));
-  CHECK(c.friction.rms_relative_error == doctest::Approx(0.0216).epsilon(0.01));
-  // without the law (one a_qs) the same states are fitted much worse: what the law buys
-  params one = d;
-  one.a_qs_mu_ref = 0.0;
-  CHECK(calibrate(s, one, law_p(), law_mu()).pressure.rms_relative_error == doctest::Approx(0.1457).epsilon(0.01));
+  // the fit quality quoted in docs/physics.md (rms relative error of p̂ and of μ; the model scatter)
+  CHECK(c.pressure.rms_relative_error == doctest::Approx(0.1105).epsilon(0.01));
+  CHECK(c.pressure.model_scatter == doctest::Approx(0.1100).epsilon(0.01));
+  CHECK(c.friction.rms_relative_error == doctest::Approx(0.0431).epsilon(0.01));
+  // what the two new ingredients buy on the same states (docs/physics.md): without the friction
+  // shift of the effective restitution (e_eff = e), and with the paper's exponents kept
+  params no_shift = d;
+  no_shift.restitution_friction_shift = 0.0;
+  const double rms_no_shift = fit_pressure(s, no_shift, joint_p()).rms_relative_error;
+  params paper = d;
+  paper.exp_qs = 2.0 / 3.0, paper.exp_int = 0.5, paper.exp_inertial = 2.0;
+  pressure_fit_options keep = joint_p();
+  keep.exponents = false;
+  const double rms_paper = fit_pressure(s, paper, keep).rms_relative_error;
+  MESSAGE("rms relative error of p: " << c.pressure.rms_relative_error << ", e_eff = e: " << rms_no_shift
+                                      << ", the paper's exponents: " << rms_paper);
+  CHECK(rms_no_shift == doctest::Approx(0.1218).epsilon(0.01));
+  CHECK(rms_paper == doctest::Approx(0.1432).epsilon(0.01));
 }
 
 TEST_CASE("chialvo restitution factor: 1 at the calibration's e, the kinetic-theory growth with beta = 1") {
   params p;
   p.restitution_exponent = 1.0;
   p.restitution_mu_ref = 0.3;
+  p.restitution_friction_shift = 0.0;  // e_eff = e
   CHECK(restitution_factor(p.e_ref, 0.5, p) == 1.0);  // exactly: every e = e_ref result is unchanged
   CHECK(restitution_factor(0.9, 0.0, p) == doctest::Approx(3.0).epsilon(1e-14));  // (0.1/0.3)^-1
   CHECK(restitution_factor(0.4, 0.0, p) == doctest::Approx(0.5).epsilon(1e-14));  // (0.6/0.3)^-1
@@ -334,10 +353,88 @@ TEST_CASE("chialvo restitution factor: 1 at the calibration's e, the kinetic-the
   // the inertial asymptote alone is scaled: above jamming nothing changes
   params q;
   q.restitution_exponent = 0.8;
+  q.restitution_friction_shift = 0.0;
   const double dense = pressure_hat(0.02, 1e-3, q, restitution_factor(0.9, 0.1, q)).p_hat;
   CHECK(dense == pressure_hat(0.02, 1e-3, q).p_hat);
   CHECK(pressure_hat(-0.1, 1e-3, q, restitution_factor(0.9, 0.1, q)).p_hat > pressure_hat(-0.1, 1e-3, q).p_hat);
   CHECK_THROWS_AS(restitution_factor(1.0, 0.1, q), rheodem::domain_error);
+}
+
+TEST_CASE("chialvo effective restitution: friction's extra dissipation, largest at mu_p = 1/b_f") {
+  const params p;  // a_f = 3/2, b_f = 3 (Chialvo & Sundaresan 2013)
+  CHECK(effective_restitution(0.7, 0.0, p) == 0.7);  // smooth grains: e itself
+  CHECK(effective_restitution(0.7, 1.0 / 3.0, p) == doctest::Approx(0.7 - 0.5 * std::exp(-1.0)).epsilon(1e-15));
+  for (double mu_p : {0.2, 0.3, 0.37, 0.5, 1.0})  // the shift a_f μ exp(−b_f μ) peaks at μ = 1/b_f
+    CHECK(effective_restitution(0.7, mu_p, p) > effective_restitution(0.7, 1.0 / 3.0, p));
+  params off = p;
+  off.restitution_friction_shift = 0.0;
+  CHECK(effective_restitution(0.9, 0.3, off) == 0.9);
+  // at e_ref the factor is below 1 for rough grains: ((1 − e_eff)/(1 − e_ref))^(−β), without a
+  // distance (NaN: weight 1) and with no fade (μ_e = 0)
+  const double shift = 1.5 * 0.5 * std::exp(-1.5);
+  CHECK(restitution_factor(0.7, 0.5, p) == doctest::Approx(std::pow((0.3 + shift) / 0.3, -p.restitution_exponent)).epsilon(1e-14));
+  CHECK(restitution_factor(0.7, 0.5, p) < 1.0);
+  CHECK(restitution_factor(0.7, 0.0, p) == 1.0);
+  CHECK(restitution_factor(0.7, 0.5, off) == 1.0);
+  // frictional grains dissipate even at e → 1: the factor stays finite
+  CHECK(std::isfinite(restitution_factor(1.0 - 1e-12, 0.5, p)));
+  // evaluate applies it at e_ref too: a dilute rough state has a lower pressure than with e_eff = e
+  rheodem::closure::flow_state st;
+  st.nu = 0.50, st.mu_p = 0.3, st.e = 0.7;
+  st.grad_u = rheodem::closure::simple_shear(1.0);
+  const double k_n = 1e5 * (6.0 / std::numbers::pi);
+  CHECK(evaluate(st, k_n, p).pressure < evaluate(st, k_n, off).pressure);
+  params bad = p;
+  bad.restitution_friction_shift = -1.0;
+  CHECK_THROWS_AS(effective_restitution(0.7, 0.3, bad), rheodem::domain_error);
+  bad = p;
+  bad.restitution_mu_ref = -0.1;
+  CHECK_THROWS_AS(restitution_factor(0.9, 0.3, bad), rheodem::domain_error);
+}
+
+TEST_CASE("chialvo joint calibration: exact synthetic data at every e give every constant back, friction shift on") {
+  // The model itself at e = 0.5, 0.7, 0.9 (each sample with its e; the factor is not 1 at e_ref),
+  // with known restitution constants off the defaults; the fit starts from the defaults (β from 1).
+  params t = truth();
+  t.restitution_exponent = 0.9;
+  t.restitution_distance_exponent = 0.8;
+  t.phi_c_restitution_slope = 0.004;
+  std::vector<sample> s;
+  for (double e : {0.5, 0.7, 0.9})
+    for (sample x : synthetic(t, 0.0, 0.0)) {
+      x.e = e;
+      x.p_rel_err = 0.02;
+      const double dphi = x.nu - sample_jamming_fraction(x, t);
+      x.p_hat = pressure_hat(dphi, x.gamma_hat, t, sample_restitution_factor(x, t, dphi), quasi_static_factor(x.mu_p, t)).p_hat;
+      x.friction = stress_ratio(x.mu_p, x.gamma_hat / std::sqrt(x.p_hat), t);
+      s.push_back(x);
+    }
+  pressure_fit_options o = law_p();
+  o.restitution = o.restitution_distance = o.jamming_slope = true;
+  params start{};
+  start.restitution_exponent = 0.0;  // from β = 1
+  for (bool weighted : {false, true}) {
+    CAPTURE(weighted);
+    o.weighted = weighted;
+    const calibration c = calibrate(s, start, o, law_mu());
+    REQUIRE(c.pressure.values.size() == 9);
+    for (const auto* rep : {&c.pressure, &c.friction})
+      for (const auto& v : rep->values) {
+        CAPTURE(v.name);
+        CHECK(std::abs(v.value / truth_value(t, v.name) - 1.0) < 1e-8);  // zero-residual problem
+      }
+    CHECK(c.pressure.rms_residual < 1e-12);
+    CHECK(c.pressure.model_scatter == 0.0);  // the data need no scatter on top of their errors
+  }
+  // c scales β: it cannot be fitted alone
+  pressure_fit_options lone = law_p();
+  lone.restitution_distance = true;
+  CHECK_THROWS_AS(fit_pressure(s, start, lone), rheodem::configuration_error);
+  // the weights must be given
+  auto unweighted = s;
+  unweighted[0].p_rel_err = 0.0;
+  o.weighted = true;
+  CHECK_THROWS_AS(fit_pressure(unweighted, start, o), rheodem::domain_error);
 }
 
 TEST_CASE("chialvo fit_restitution: exact synthetic data give beta and mu_e back") {
@@ -368,34 +465,6 @@ TEST_CASE("chialvo fit_restitution: exact synthetic data give beta and mu_e back
   for (const sample& x : s)
     if (x.e == 0.7) none.push_back(x);
   CHECK_THROWS_AS(fit_restitution(none, start), rheodem::domain_error);
-}
-
-TEST_CASE("chialvo fit: the default restitution constants are the calibration on the committed training states") {
-  // fit_closures --model chialvo --a-qs law --jamming-shift --restitution-distance on
-  // validation/medium's op_nu, op_kstar, models, rop_kt, op_mu and op_e (e = 0.5, 0.7, 0.9): beta,
-  // mu_e, the slope s of φ_c(μ_p, e) and the distance exponent c, weighted by the DEM's p_err and a
-  // model scatter, written with 4 digits (the other constants from the main calibration, as the
-  // example does). mu_e is poorly determined (7.5 ± 9.9), so it is checked to 3 %.
-  const auto s = committed_dem_samples(true);
-  CHECK(s.size() == 112);
-  const params d{};
-  pressure_fit_options o = law_p();
-  o.a_qs = friction_law_fit::law;
-  const calibration c = calibrate(committed_dem_samples(), d, o, law_mu());
-  restitution_fit_options ro;
-  ro.jamming_slope = true;
-  ro.distance = true;
-  ro.weighted = true;
-  const fit_report r = fit_restitution(s, c.fitted, ro);
-  REQUIRE(r.values.size() == 4);
-  CHECK(r.values[0].value == doctest::Approx(d.restitution_exponent).epsilon(5e-4));
-  CHECK(r.values[1].value == doctest::Approx(d.restitution_mu_ref).epsilon(3e-2));
-  CHECK(r.values[2].value == doctest::Approx(d.phi_c_restitution_slope).epsilon(5e-4));
-  CHECK(r.values[3].value == doctest::Approx(d.restitution_distance_exponent).epsilon(5e-4));
-  CHECK(r.rms_relative_error == doctest::Approx(0.0925).epsilon(0.01));
-  MESSAGE("beta = " << r.values[0].value << " +- " << r.values[0].std_error << ", mu_e = " << r.values[1].value
-                    << " +- " << r.values[1].std_error << ", s = " << r.values[2].value << ", rms relative error of p "
-                    << r.rms_relative_error);
 }
 
 namespace {

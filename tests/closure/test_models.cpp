@@ -93,20 +93,26 @@ TEST_CASE("mu(I): mu -> mu_s as I -> 0 and mu -> mu_2 as I -> infinity") {
 }
 
 TEST_CASE("Chialvo et al. 2012 blend: asymptotes, continuity at phi_c, intermediate exponent 1/2") {
-  const chialvo::params p{};
-  // intermediate: exactly a_int γ̂^{1/2} at Δφ = 0, for every friction
-  CHECK(chialvo::pressure_hat(0.0, 1e-4, p).p_hat == doctest::Approx(p.a_int * 1e-2).epsilon(1e-14));
-  // continuity at Δφ = 0 from both sides (p̂_qs ∝ |Δφ|^{2/3}, 1/p̂_I ∝ Δφ²: relative O(1e-6) at 1e-9)
-  const double at = chialvo::pressure_hat(0.0, 1e-3, p).p_hat;
-  CHECK(chialvo::pressure_hat(1e-9, 1e-3, p).p_hat == doctest::Approx(at).epsilon(1e-4));
-  CHECK(chialvo::pressure_hat(-1e-9, 1e-3, p).p_hat == doctest::Approx(at).epsilon(1e-4));
-  // inertial limit γ̂ → 0 below φ_c: Bagnold a_I γ̂² Δφ^{-2}; correction p̂_I/p̂_int ~ 1e-8 here
-  const double pin = chialvo::pressure_hat(-0.05, 1e-8, p).p_hat;
-  CHECK(pin == doctest::Approx(p.a_inertial * 1e-16 / 0.0025).epsilon(1e-6));
-  CHECK(chialvo::pressure_hat(-0.05, 1e-8, p).dominant == chialvo::regime::inertial);
-  // quasi-static limit γ̂ → 0 above φ_c: rate-independent a_qs Δφ^{2/3}
-  CHECK(chialvo::pressure_hat(0.01, 1e-14, p).p_hat == doctest::Approx(p.a_qs * std::pow(0.01, 2.0 / 3.0)).epsilon(1e-5));
-  CHECK(chialvo::pressure_hat(0.01, 1e-14, p).dominant == chialvo::regime::quasi_static);
+  // the paper's exponents (2/3, 1/2, 2) and the defaults' fitted ones (docs/physics.md)
+  chialvo::params paper{};
+  paper.exp_qs = 2.0 / 3.0, paper.exp_int = 0.5, paper.exp_inertial = 2.0;
+  for (const chialvo::params& p : {paper, chialvo::params{}}) {
+    CAPTURE(p.exp_int);
+    // intermediate: exactly a_int γ̂^{exp_int} at Δφ = 0, for every friction
+    CHECK(chialvo::pressure_hat(0.0, 1e-4, p).p_hat == doctest::Approx(p.a_int * std::pow(1e-4, p.exp_int)).epsilon(1e-14));
+    // continuity at Δφ = 0 from both sides (p̂_qs ∝ |Δφ|^{exp_qs}, 1/p̂_I ∝ Δφ^{exp_I}: relative ≲ 1e-5 at 1e-9)
+    const double at = chialvo::pressure_hat(0.0, 1e-3, p).p_hat;
+    CHECK(chialvo::pressure_hat(1e-9, 1e-3, p).p_hat == doctest::Approx(at).epsilon(1e-4));
+    CHECK(chialvo::pressure_hat(-1e-9, 1e-3, p).p_hat == doctest::Approx(at).epsilon(1e-4));
+    // inertial limit γ̂ → 0 below φ_c: Bagnold a_I γ̂² |Δφ|^{-exp_I}; correction p̂_I/p̂_int ≲ 1e-7 here
+    const double pin = chialvo::pressure_hat(-0.05, 1e-8, p).p_hat;
+    CHECK(pin == doctest::Approx(p.a_inertial * 1e-16 * std::pow(0.05, -p.exp_inertial)).epsilon(1e-6));
+    CHECK(chialvo::pressure_hat(-0.05, 1e-8, p).dominant == chialvo::regime::inertial);
+    // quasi-static limit γ̂ → 0 above φ_c: rate-independent a_qs Δφ^{exp_qs}
+    CHECK(chialvo::pressure_hat(0.01, 1e-14, p).p_hat == doctest::Approx(p.a_qs * std::pow(0.01, p.exp_qs)).epsilon(1e-5));
+    CHECK(chialvo::pressure_hat(0.01, 1e-14, p).dominant == chialvo::regime::quasi_static);
+  }
+  CHECK(chialvo::pressure_hat(0.0, 1e-4, paper).p_hat == doctest::Approx(paper.a_int * 1e-2).epsilon(1e-14));
 }
 
 TEST_CASE("Chialvo et al.: at fixed k_n the pressure exponent n (p ~ gdot^n) lies in (0, 2) near jamming") {

@@ -69,8 +69,9 @@ std::map<std::string, double> values_of(params p) {
 std::vector<sample> committed_training_states() {
   std::vector<sample> out;
   std::set<std::tuple<double, double, double, double>> seen;
-  for (const char* f : {"op_nu.csv", "op_kstar.csv", "op_e.csv", "models.csv", "rop_kt.csv", "op_mu.csv"})
+  for (const char* f : {"op_nu.csv", "op_kstar.csv", "models.csv", "rop_kt.csv", "op_e.csv", "op_mu.csv", "op_edge.csv"})
     for (const auto& row : rheodem::testing::training_csv_rows(f)) {
+      if (row.at("mu") == 0.0) continue;  // ρ = 0 without friction: nothing to fit (as fit_closures)
       if (!seen.insert({row.at("nu"), row.at("mu"), row.at("kstar"), row.at("e")}).second) continue;
       out.push_back({row.at("nu"), row.at("mu"), row.at("kstar"), row.at("e"), row.at("op"), row.at("op_err")});
     }
@@ -119,7 +120,10 @@ TEST_CASE("op closure: limits — 0 in the dilute limit and without friction, be
   const params p{};
   CHECK(order_parameter(0.0, 0.5, 1e5, 0.7) == 0.0);
   CHECK(order_parameter(0.5, 0.0, 1e5, 0.7) == 0.0);
-  CHECK(order_parameter(0.01, 1.0, 1e4, 0.5) < 1e-5);  // ∝ ν^n as ν → 0
+  CHECK(order_parameter(0.01, 1.0, 1e4, 0.5) < 1e-4);
+  // ∝ ν^n as ν → 0: the local exponent between ν = 0.005 and 0.01 is n to 2 % (the correction is O(ν/φ_c))
+  CHECK(std::log(order_parameter(0.01, 1.0, 1e4, 0.5) / order_parameter(0.005, 1.0, 1e4, 0.5)) / std::log(2.0) ==
+        doctest::Approx(p.rise_exponent).epsilon(0.02));
   CHECK(order_parameter(0.05, 1.0, 1e4, 0.5) < 1e-3);
   for (double mu : {0.01, 0.1, 0.5, 1.0, 10.0})
     for (double ks : {1e2, 1e4, 1e5, 1e7, 1e12})
@@ -211,17 +215,17 @@ TEST_CASE("op closure: bad input throws a domain_error naming the parameter") {
 }
 
 TEST_CASE("op closure: the default constants are the calibration on the committed training states") {
-  // fit_closures --model op-closure on validation/medium's op_nu, op_kstar, op_e, models, rop_kt,
-  // op_mu (the training states; heldout.csv is never fitted), with the Chialvo closure's
+  // fit_closures --model op-closure on validation/medium's op_nu, op_kstar, models, rop_kt, op_e,
+  // op_mu, op_edge (the training states but the frictionless ones; heldout.csv is never fitted), with the Chialvo closure's
   // φ_c(μ_p, e). The defaults are written with 5 significant digits (4 moved ρ by 0.2 % on a
   // training state); the refit must agree within half a unit of the last printed digit.
   const auto s = committed_training_states();
-  CHECK(s.size() == 112);
+  CHECK(s.size() == 140);
   const fit_report r = fit(s);
   const std::map<std::string, std::string> printed = {
-      {"plateau_mu_ref", "0.32586"}, {"plateau_friction_exponent", "1.2517"}, {"plateau_kstar_exponent", "0.17452"},
-      {"width", "0.026818"}, {"width_kstar_exponent", "0.26660"}, {"width_restitution", "1.7543"},
-      {"width_friction_exponent", "0.42250"}, {"rise_exponent", "2.0052"}};
+      {"plateau_mu_ref", "0.35304"}, {"plateau_friction_exponent", "0.98642"}, {"plateau_kstar_exponent", "0.16682"},
+      {"width", "0.024517"}, {"width_kstar_exponent", "0.28538"}, {"width_restitution", "1.9865"},
+      {"width_friction_exponent", "0.52648"}, {"rise_exponent", "1.8985"}};
   const auto defaults = values_of(params{});
   for (const auto& [name, v] : values_of(r)) {
     CAPTURE(name);
@@ -229,6 +233,6 @@ TEST_CASE("op closure: the default constants are the calibration on the committe
     CHECK(defaults.at(name) == std::stod(printed.at(name)));
   }
   // the fit quality quoted in docs/validation.md §9
-  CHECK(r.model_scatter == doctest::Approx(0.2067).epsilon(0.005));
-  CHECK(r.median_relative_error == doctest::Approx(0.1176).epsilon(0.01));
+  CHECK(r.model_scatter == doctest::Approx(0.2260).epsilon(0.005));
+  CHECK(r.median_relative_error == doctest::Approx(0.1081).epsilon(0.01));
 }

@@ -159,7 +159,7 @@ def test_mu_i():
 
 def test_chialvo():
     p = rheodem.ChialvoParams(phi_c_override=0.6)
-    assert p.phi_c_override == 0.6 and p.a_qs == pytest.approx(0.1858)
+    assert p.phi_c_override == 0.6 and p.a_qs == pytest.approx(0.6090)  # the default, unchanged
     with pytest.raises(TypeError, match="no field"):
         rheodem.ChialvoParams(nonsense=1.0)
     assert rheodem.chialvo_jamming_fraction(0.5, params=p) == 0.6
@@ -173,8 +173,8 @@ def test_chialvo():
     # quasi-static asymptote (gamma_hat -> 0), as chialvo_evaluate applies it
     d = rheodem.ChialvoParams()
     a = d.a_qs + (d.a_qs_0 - d.a_qs) * np.exp(-0.3 / d.a_qs_mu_ref)
-    assert rheodem.chialvo_pressure_hat(0.01, 1e-14, mu_p=0.3)["p_hat"] == pytest.approx(a * 0.01 ** (2 / 3), rel=1e-5)
-    assert rheodem.chialvo_pressure_hat(0.01, 1e-14)["p_hat"] == pytest.approx(d.a_qs * 0.01 ** (2 / 3), rel=1e-5)
+    assert rheodem.chialvo_pressure_hat(0.01, 1e-14, mu_p=0.3)["p_hat"] == pytest.approx(a * 0.01 ** d.exp_qs, rel=1e-5)
+    assert rheodem.chialvo_pressure_hat(0.01, 1e-14)["p_hat"] == pytest.approx(d.a_qs * 0.01 ** d.exp_qs, rel=1e-5)
     with pytest.raises(rheodem.DomainError, match="mu_p"):
         rheodem.chialvo_pressure_hat(0.01, 1e-3, mu_p=-1.0)
     r = rheodem.chialvo_evaluate_kstar(np.array([0.5, 0.6, 0.64]), 1e5, gdot=1.0)

@@ -31,7 +31,9 @@ def chialvo_states(truth):
     that every constant moves some state."""
     mu, nu, ks = (np.array(v) for v in zip(*itertools.product(
         (0.1, 0.5, 1.0), (0.50, 0.55, 0.57, 0.60, 0.63, 0.65), (1e4, 1e5, 1e6, 1e7))))
-    r = rheodem.chialvo_evaluate_kstar(nu, ks, gdot=1.0, mu_p=mu, params=rheodem.ChialvoParams(**truth))
+    # e_eff = e unless truth says otherwise: the sequential calibration's model (F = 1 at e_ref)
+    prm = rheodem.ChialvoParams(**{"restitution_friction_shift": 0.0, **truth})
+    r = rheodem.chialvo_evaluate_kstar(nu, ks, gdot=1.0, mu_p=mu, params=prm)
     return nu, mu, ks, r["pressure"], r["shear_stress"]
 
 
@@ -268,42 +270,61 @@ def test_chialvo_restitution_matches_the_example(examples_dir):
     assert got["errors_all_e_fitted"]["p_rms_relative"] < got["errors_all_e_without_restitution"]["p_rms_relative"]
 
 
-def test_chialvo_jamming_shift_matches_the_example(examples_dir):
-    # --a-qs law --jamming-shift --restitution-distance: the calibration of the defaults
-    # (docs/physics.md): the main constants with the friction law of a_qs on the e = 0.7 states,
-    # then beta, mu_e, the slope of phi_c(mu_p, e) and the distance exponent c on the training
-    # states at every e, weighted by the CSVs' p_err
-    files = list(CHIALVO_FILES) + [MEDIUM / "op_mu.csv", MEDIUM / "op_e.csv"]
-    flags = ["--a-qs", "law", "--jamming-shift", "--restitution-distance"]
-    out = run_fit_closures(examples_dir, "--model", "chialvo", "--csv", ",".join(map(str, files)), *flags)
+TRAINING = [MEDIUM / f"{n}.csv" for n in ("op_nu", "op_kstar", "models", "rop_kt", "op_e", "op_mu", "op_edge")]
+
+
+def test_chialvo_joint_calibration_matches_the_example(examples_dir):
+    # --a-qs law --exponents --joint: the calibration of the defaults (docs/physics.md), every
+    # constant at once on the 143 training states at every e, weighted by the CSVs' p_err, with the
+    # effective restitution's friction shift; the binding gives the example's report to the bit
+    flags = ["--a-qs", "law", "--exponents", "--joint"]
+    out = run_fit_closures(examples_dir, "--model", "chialvo", "--csv", ",".join(map(str, TRAINING)), *flags)
     assert out.returncode == 0, out.stderr
     want = json.loads(out.stdout)
-    got = rheodem.fit_closures([rheodem.read_csv(f) for f in files], model="chialvo", a_qs="law", jamming_shift=True,
-                               restitution_distance=True)
+    got = rheodem.fit_closures([rheodem.read_csv(f) for f in TRAINING], model="chialvo", a_qs="law", exponents=True,
+                               joint=True)
     assert got == want
-    fit = got["restitution_fit"]
-    assert fit["weighted"] is True and got["restitution_samples"] == 112
-    v = {x["name"]: (x["value"], x["std_error"]) for x in fit["values"]}
-    # The defaults were made by this fit started from the constants before them; started from the
-    # defaults themselves it stops up to 0.3 % away (a_qs_0 rests on its bound 0, and mu_e = 8 ± 21
-    # leaves a flat direction), a small fraction of every standard error: hence rel=5e-3.
+    assert got["joint"] is True and got["samples"] == 143 and len(got["states"]) == 143
+    fit = got["pressure_fit"]
+    assert fit["weighted"] is True
+    assert fit["model_scatter"] == pytest.approx(0.1100, rel=1e-2)
+    # The defaults are this fit written with 4 significant digits; it does not depend on its start
+    # (C++ test_chialvo_fit: within 1e-7), so the rounding (<= 5e-4 relative) is what rel allows.
     d = rheodem.ChialvoParams()
-    assert v["phi_c_restitution_slope"][0] == pytest.approx(d.phi_c_restitution_slope, rel=5e-3)
-    assert v["phi_c_restitution_slope"][1] == pytest.approx(0.0012, rel=2e-2)
-    assert v["restitution_exponent"][0] == pytest.approx(d.restitution_exponent, rel=5e-3)
-    assert v["restitution_distance_exponent"][0] == pytest.approx(d.restitution_distance_exponent, rel=5e-3)
-    assert fit["model_scatter"] == pytest.approx(0.0901, rel=1e-2)
-    with pytest.raises(ValueError, match="restitution_distance needs"):
-        rheodem.fit_closures([rheodem.read_csv(f) for f in files], model="chialvo", restitution_distance=True)
-    assert got["params"]["a_qs_mu_ref"] == pytest.approx(d.a_qs_mu_ref, rel=5e-3)
-    assert got["params"]["phi_c_restitution_slope"] == v["phi_c_restitution_slope"][0]
-    assert got["errors_all_e_fitted"]["p_rms_relative"] < got["errors_all_e_without_restitution"]["p_rms_relative"]
+    for v in fit["values"] + got["friction_fit"]["values"]:
+        assert v["value"] == pytest.approx(getattr(d, v["name"]), rel=5e-4), v["name"]
+    assert got["params"]["restitution_friction_shift"] == 1.5 and got["params"]["restitution_mu_ref"] == 0.0
+    # the friction shift is the example's flag; 0 turns the effective restitution off, and the fit is worse
+    off = rheodem.fit_closures([rheodem.read_csv(f) for f in TRAINING], model="chialvo", a_qs="law", exponents=True,
+                               joint=True, restitution_friction_shift=0.0)
+    assert off["errors_fitted"]["p_rms_relative"] > got["errors_fitted"]["p_rms_relative"]
+    with pytest.raises(ValueError, match="joint fits the restitution terms itself"):
+        rheodem.fit_closures([rheodem.read_csv(f) for f in TRAINING], model="chialvo", joint=True, jamming_shift=True)
+    tables = [rheodem.read_csv(f) for f in TRAINING]
+    cols = {k: np.concatenate([t[k] for t in tables]) for k in ("nu", "mu", "kstar", "p", "tau", "e")}
+    with pytest.raises(ValueError, match="joint needs p_err"):
+        rheodem.chialvo_calibrate(**cols, joint=True)
+    with pytest.raises(rheodem.DomainError, match="restitution_friction_shift"):
+        rheodem.chialvo_calibrate(**cols, joint=True, p_err=np.concatenate([t["p_err"] for t in tables]),
+                                  restitution_friction_shift=-1.0)
+
+
+def test_chialvo_effective_restitution_binding():
+    d = rheodem.ChialvoParams()
+    assert (d.restitution_friction_shift, d.restitution_friction_decay) == (1.5, 3.0)
+    # F at e_ref for rough grains: ((1 - e_eff)/(1 - e_ref))^-beta, e_eff = e - 1.5 mu exp(-3 mu)
+    want = ((0.3 + 1.5 * 0.5 * math.exp(-1.5)) / 0.3) ** -d.restitution_exponent
+    assert float(rheodem.chialvo_restitution_factor(0.7, 0.5)) == pytest.approx(want, rel=1e-14)
+    assert float(rheodem.chialvo_restitution_factor(0.7, 0.0)) == 1.0
+    off = rheodem.ChialvoParams(restitution_friction_shift=0.0)
+    assert np.all(rheodem.chialvo_restitution_factor(0.7, np.array([0.1, 0.5, 1.0]), params=off) == 1.0)
 
 
 def test_chialvo_jamming_shift_recovers_known_constants():
     # exact states of a closure with an e-dependent jamming point at e = 0.5, 0.7, 0.9: the main
     # calibration (at e = 0.7) and then beta, mu_e, s come back (zero-residual problem: to rounding)
-    truth = dict(TRUTH, restitution_exponent=0.6, restitution_mu_ref=0.8, phi_c_restitution_slope=0.02)
+    truth = dict(TRUTH, restitution_exponent=0.6, restitution_mu_ref=0.8, phi_c_restitution_slope=0.02,
+                 restitution_friction_shift=0.0)  # e_eff = e: the sequential fits' model
     cols = []
     for e in (0.5, 0.7, 0.9):
         mu, nu, ks = (np.array(v) for v in zip(*itertools.product(

@@ -77,6 +77,7 @@ RUNS = {
                      ["--model", "mu-i", "--csv", "{mu_i}"],
                      ["--model", "chialvo", "--csv", "{chialvo_e}", "--restitution"],
                      ["--model", "chialvo", "--csv", "{chialvo_e}", "--jamming-shift"],
+                     ["--model", "chialvo", "--csv", "{chialvo_e}", "--joint"],
                      ["--model", "op-closure", "--csv", "{op_closure}"],
                      ["--model", "op-closure", "--csv", "{op_closure}", "--unweighted"]],
 }

@@ -9,7 +9,10 @@
 //    Free: a_qs, a_int, a_inertial (fitted as logarithms, so they stay positive); optionally the
 //    three exponents; optionally φ_c: one value (samples of one μ_p), the end points of
 //    φ_c(μ_p) = φ_c∞ + (φ_c0 − φ_c∞) exp(−μ_p/μ_ref), or all three of them; optionally the
-//    friction law of a_qs (a_qs_0 and a_qs_mu_ref; a_qs is then its μ_p → ∞ value).
+//    friction law of a_qs (a_qs_0 and a_qs_mu_ref; a_qs is then its μ_p → ∞ value); optionally
+//    the restitution terms β, c, s with the rest (the joint calibration of the defaults: samples
+//    at every e, weighted by the DEM's errors and a model scatter; needed because with the
+//    effective restitution's friction shift the restitution factor is not 1 at e_ref).
 //  - stress ratio: minimise Σ [μ_model(μ_p, I) − μ_DEM]², I = γ̂/√p̂_DEM (= |γ̇| d/√(p/ρ_s)).
 //    Free: dmu, I0 (as ln I0), the μ_c(μ_p) law chosen the same way as φ_c, optionally the
 //    exponent of (I0/I).
@@ -55,10 +58,29 @@ struct sample {
   double p_rel_err = 0;  ///< standard error of p over p (≈ of ln p̂), for weighted fits; 0: unknown
 };
 
-/// The restitution factor of a sample (params::restitution): 1 for a sample at e_ref (e = 0).
-/// At the sample's distance to jamming Δφ = ν − φ_c(μ_p, e) (restitution_distance_weight).
+/// The restitution of a sample: e_ref for a sample given at the calibration's e (e = 0).
+inline double sample_restitution(const sample& s, const params& p) { return s.e == 0.0 ? p.e_ref : s.e; }
+
+/// The restitution factor of a sample (params::restitution), at the sample's distance to jamming
+/// Δφ = ν − φ_c(μ_p, e) (restitution_distance_weight): 1 at e_ref unless the friction shift of the
+/// effective restitution is on (restitution_friction_shift).
 inline double sample_restitution_factor(const sample& s, const params& p, double delta_phi) {
-  return s.e == 0.0 ? 1.0 : restitution_factor(s.e, s.mu_p, p, delta_phi);
+  return restitution_factor(sample_restitution(s, p), s.mu_p, p, delta_phi);
+}
+
+/// ∂ln F/∂β, ∂ln F/∂ln μ_e and ∂ln F/∂c of a sample below jamming (D = −Δφ > 0): with
+/// ln F = −β g w L, g = (D/D_0)^c, w = restitution_fade, L = ln((1 − e_eff)/(1 − e_ref)).
+struct restitution_gradient {
+  double beta = 0, ln_mu_e = 0, c = 0;
+};
+inline restitution_gradient restitution_factor_gradient(const sample& s, const params& p, double delta_phi, double F) {
+  const double g = restitution_distance_weight(delta_phi, p), wf = restitution_fade(s.mu_p, p),
+               L = std::log((1.0 - effective_restitution(sample_restitution(s, p), s.mu_p, p)) / (1.0 - p.e_ref));
+  restitution_gradient d;
+  d.beta = -g * wf * L;
+  if (p.restitution_mu_ref > 0.0) d.ln_mu_e = -p.restitution_exponent * g * L * wf * s.mu_p / p.restitution_mu_ref;
+  d.c = std::log(F) * std::log(-delta_phi / p.restitution_distance_ref);  // ln F ln(D/D_0)
+  return d;
 }
 
 /// The jamming point of a sample, φ_c(μ_p, e); φ_c(μ_p) for a sample at e_ref (e = 0).
@@ -99,6 +121,14 @@ struct pressure_fit_options {
   /// a_qs(μ_p): fixed (the start's law, or none) or law (a_qs_0 and a_qs_mu_ref; from
   /// a_qs_0 = a_qs/2, a_qs_mu_ref = 0.3 when the start has none)
   friction_law_fit a_qs = friction_law_fit::fixed;
+  // The joint calibration (samples at every e, each with its e; e = 0: e_ref): the restitution
+  // terms fitted with the rest, as they must be when the friction shift of the effective
+  // restitution makes F ≠ 1 at e_ref (params::restitution_friction_shift).
+  bool restitution = false;           ///< β (restitution_exponent), from 1 if the start's is 0
+  bool restitution_distance = false;  ///< c (restitution_distance_exponent) of β (D/D_0)^c; needs restitution
+  bool jamming_slope = false;         ///< s (phi_c_restitution_slope) of φ_c(μ_p, e)
+  /// Weights 1/(σ_i² + σ_m²) on ln p̂ as in restitution_fit_options::weighted (all p_rel_err > 0).
+  bool weighted = false;
   int max_iterations = 200;
   double tolerance = 1e-13;  ///< relative step size at which the iteration stops
 };
@@ -344,6 +374,52 @@ inline fit_report finish(const lazy::type<fit::lm_result, Lazy>& o, params fitte
   return rep;
 }
 
+/// The end of a fit on ln p̂ whose residuals are multiplied by w (all 1 unweighted): weighted,
+/// alternate the fit and σ_m² (the root of Σ r_i²/(σ_i² + σ_m²) = N − m, which decreases in σ_m²;
+/// 0 when the DEM's errors alone already give χ²/dof ≤ 1) until σ_m² stops moving, setting
+/// w = 1/√(σ_i² + σ_m²); then the report, with the unweighted residuals' errors.
+template <class Residuals, class Vector>
+fit_report finish_weighted(Residuals&& residuals, fit::lm_result& o, Vector& w, std::span<const sample> samples,
+                           const params& p0, const std::vector<slot>& slots, bool weighted, int max_iterations,
+                           double tolerance, const char* who) {
+  const Eigen::Index n = o.r.size(), m = o.x.size();
+  double scatter2 = 0, chi2_dem = 0;
+  if (weighted) {
+    if (n <= m) throw domain_error("samples (weighted fit)", static_cast<double>(n), "> the number of fitted parameters");
+    const double dof = static_cast<double>(n - m);
+    Vector sig2(n), raw(n);
+    for (Eigen::Index i = 0; i < n; ++i) sig2(i) = std::pow(samples[static_cast<std::size_t>(i)].p_rel_err, 2);
+    bool converged = false;
+    for (int outer = 0; outer < 100; ++outer) {
+      raw = o.r.cwiseQuotient(w);
+      const auto excess = [&](double s2) { return (raw.array().square() / (sig2.array() + s2)).sum() - dof; };
+      double lo = 0, hi = raw.squaredNorm() / dof;  // excess(hi) < 0
+      if (excess(0.0) > 0.0) {
+        for (int b = 0; b < 200 && hi - lo > 1e-15 * hi; ++b) (excess(0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
+      } else {
+        hi = 0.0;
+      }
+      const double next = 0.5 * (lo + hi);
+      converged = outer > 0 && std::abs(next - scatter2) <= 1e-10 * std::max(next, 1e-12);
+      if (converged) break;  // o was fitted with the weights of scatter2
+      scatter2 = next;
+      for (Eigen::Index i = 0; i < n; ++i) w(i) = 1.0 / std::sqrt(sig2(i) + scatter2);
+      o = fit::levenberg_marquardt(residuals, o.x, n, {max_iterations, tolerance, who});
+    }
+    if (!converged) throw convergence_error(std::string(who) + ": the model scatter did not settle in 100 refits");
+    raw = o.r.cwiseQuotient(w);
+    chi2_dem = (raw.array().square() / sig2.array()).sum() / dof;
+  }
+  const Vector raw = o.r.cwiseQuotient(w);  // unweighted ln p̂ residuals for the report
+  const auto [rms, mx] = relative_errors(n, [&](Eigen::Index i) { return std::expm1(raw(i)); });
+  fit_report rep = finish(o, p0, slots, rms, mx);
+  rep.rms_residual = std::sqrt(raw.squaredNorm() / static_cast<double>(n));
+  rep.weighted = weighted;
+  rep.model_scatter = std::sqrt(scatter2);
+  rep.chi2_reduced_dem = chi2_dem;
+  return rep;
+}
+
 }  // namespace fit_detail
 
 /// Least-squares calibration of the pressure p̂(ν, μ_p, γ̂) on ln p̂, from `start`.
@@ -363,9 +439,17 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
     if (distinct < 3.0) throw domain_error("distinct mu_p in the samples (a_qs law)", distinct, ">= 3");
     fit_detail::append(slots, {slot::a_qs_0, slot::a_qs_ref});
   }
+  if (opt.restitution_distance && !opt.restitution)
+    throw configuration_error("pressure_fit_options::restitution_distance needs restitution (c scales beta)");
+  if (opt.restitution) slots.push_back(slot::restitution_exponent);
+  if (opt.restitution_distance) slots.push_back(slot::restitution_distance_exponent);
+  if (opt.jamming_slope) slots.push_back(slot::phi_c_restitution_slope);
   fit_detail::require_samples(samples, slots.size(), false);
   rheodem::detail::require_positive("max_iterations", opt.max_iterations);
+  if (opt.weighted)
+    for (const sample& s : samples) rheodem::detail::require_positive("p_rel_err (weighted fit)", s.p_rel_err);
   params p0 = start;
+  if (opt.restitution && p0.restitution_exponent == 0.0) p0.restitution_exponent = 1.0;  // smooth-sphere kinetic theory
   if (opt.phi_c == friction_law_fit::single) p0.phi_c_override = jamming_fraction(samples[0].mu_p, start);
   if (opt.phi_c == friction_law_fit::end_points || opt.phi_c == friction_law_fit::law) p0.phi_c_override = 0.0;
   if (opt.a_qs == friction_law_fit::law && p0.a_qs_mu_ref == 0.0) {
@@ -376,6 +460,7 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
     if (fit_detail::is_log(s)) rheodem::detail::require_positive(fit_detail::slot_name(s), fit_detail::field(p0, s));
 
   const Eigen::Index n = static_cast<Eigen::Index>(samples.size());
+  lazy::vecx<Lazy> w = lazy::vecx<Lazy>::Ones(n);  // 1/√(σ_i² + σ_m²) when weighted
   auto residuals = [&](const lazy::vecx<Lazy>& x, lazy::vecx<Lazy>& r, lazy::matx<Lazy>& J) {
     params p = p0;
     fit_detail::set(p, slots, x);
@@ -398,6 +483,7 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
       const double E = p.a_qs_mu_ref > 0.0 ? std::exp(-s.mu_p / p.a_qs_mu_ref) : 0.0;
       const double qf = quasi_static_factor(s.mu_p, p);
       double q_over = 0;  // Δφ^{2/3}/p̂
+      restitution_gradient dF;  // of ln F, below jamming
       if (dphi > 0.0) {
         const double pqs = qf * p.a_qs * std::pow(dphi, p.exp_qs);
         model = pqs + pint;
@@ -419,6 +505,7 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
         d_ein = -w_in * std::log(D);
         // ln F ∝ (D/D_0)^c: ∂ln F/∂D = c ln F/D (0 at e_ref or with c = 0)
         d_phic = -w_in * p.exp_inertial / D + w_in * p.restitution_distance_exponent * std::log(F) / D;  // ∂ln p̂_I/∂D = −exp_I/D, D = φ_c − ν
+        if (opt.restitution) dF = restitution_factor_gradient(s, p, dphi, F);
       }
       r(i) = std::log(model) - std::log(s.p_hat);
       for (std::size_t k = 0; k < slots.size(); ++k) {
@@ -436,17 +523,28 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
           case slot::phi_c_0: v = d_phic * d0; break;
           case slot::phi_c_inf: v = d_phic * dinf; break;
           case slot::phi_c_ref: v = d_phic * dref; break;
+          case slot::restitution_exponent: v = w_in * dF.beta; break;
+          case slot::restitution_distance_exponent: v = w_in * dF.c; break;
+          case slot::phi_c_restitution_slope: v = s.e != 0.0 ? d_phic * (s.e - p.e_ref) : 0.0; break;
           default: break;
         }
         J(i, static_cast<Eigen::Index>(k)) = v;
       }
+      if (opt.weighted) {
+        r(i) *= w(i);
+        J.row(i) *= w(i);
+      }
     }
     return true;
   };
-  const auto o = fit_detail::solve(residuals, fit_detail::get(p0, slots), n, opt.max_iterations, opt.tolerance, slots,
-                                   "chialvo::fit_pressure");
-  const auto [rms, mx] = fit_detail::relative_errors(n, [&](Eigen::Index i) { return std::expm1(o.r(i)); });
-  return fit_detail::finish(o, p0, slots, rms, mx);
+  const char* who = "chialvo::fit_pressure";
+  fit::lm_result o = fit_detail::solve(residuals, fit_detail::get(p0, slots), n, opt.max_iterations, opt.tolerance,
+                                       slots, who);
+  if (!opt.weighted) {  // the plain fit's report, as before the weighted option existed
+    const auto [rms, mx] = fit_detail::relative_errors(n, [&](Eigen::Index i) { return std::expm1(o.r(i)); });
+    return fit_detail::finish(o, p0, slots, rms, mx);
+  }
+  return fit_detail::finish_weighted(residuals, o, w, samples, p0, slots, true, opt.max_iterations, opt.tolerance, who);
 }
 
 /// Least-squares calibration of the stress ratio μ(μ_p, I) at the measured I = γ̂/√p̂, from `start`.
@@ -531,7 +629,10 @@ struct restitution_fit_options {
 
 /// Least-squares restitution dependence on ln p̂, every other constant kept at `start`: β and μ_e
 /// of the restitution factor and/or the slope s of the e-dependent jamming point. The samples at
-/// e ≠ e_ref carry the information: F acts below jamming only, the φ_c shift on both sides.
+/// e ≠ e_ref carry the information: F acts below jamming only, the φ_c shift on both sides. This
+/// is the sequential calibration's second step: `start` calibrated at e_ref with F = 1 there,
+/// i.e. restitution_friction_shift = 0 (with a shift, fit every constant at once: fit_pressure
+/// with pressure_fit_options::restitution).
 /// The iteration starts from β = 1 (smooth-sphere kinetic theory, p ∝ 1/(1 − e)), μ_e = 0.3,
 /// s = 0 and c = 0 whatever `start` holds for the fitted ones, so that the result depends on the
 /// data alone.
@@ -586,25 +687,19 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
       } else if (dphi > 0.0) {
         d_phic = -(qf * p.a_qs * std::pow(dphi, p.exp_qs) / ph.p_hat) * p.exp_qs / dphi;
       }
-      // ln F = −β g w L with g = (D/D_0)^c, w = exp(−μ_p/μ_e), L = ln((1−e)/(1−e_ref)): its
-      // derivatives, below jamming and off e_ref only (F = 1 elsewhere)
-      double d_beta = 0, d_mu_e = 0, d_c = 0;
-      if (s.e != 0.0 && dphi < 0.0) {
-        const double g = restitution_distance_weight(dphi, p), wf = std::exp(-s.mu_p / p.restitution_mu_ref),
-                     L = std::log((1.0 - s.e) / (1.0 - p.e_ref));
-        d_beta = w_in * (-g * wf * L);
-        d_mu_e = w_in * (-p.restitution_exponent * g * L * wf * s.mu_p / p.restitution_mu_ref);  // per ln μ_e
-        d_c = w_in * std::log(F) * std::log(-dphi / p.restitution_distance_ref);      // ln F ln(D/D_0)
-      }
+      // the derivatives of ln F, below jamming only (F acts on the inertial asymptote); at e_ref
+      // (e = 0) they vanish unless the friction shift of e_eff is on
+      restitution_gradient dF;
+      if (dphi < 0.0) dF = restitution_factor_gradient(s, p, dphi, F);
       for (Eigen::Index k = 0; k < m; ++k) {
         double v = 0;
-        if (s.e != 0.0) switch (slots[static_cast<std::size_t>(k)]) {
-            case slot::restitution_exponent: v = d_beta; break;
-            case slot::restitution_mu_ref: v = d_mu_e; break;
-            case slot::restitution_distance_exponent: v = d_c; break;
-            case slot::phi_c_restitution_slope: v = d_phic * (s.e - p.e_ref); break;
-            default: break;
-          }
+        switch (slots[static_cast<std::size_t>(k)]) {
+          case slot::restitution_exponent: v = w_in * dF.beta; break;
+          case slot::restitution_mu_ref: v = w_in * dF.ln_mu_e; break;
+          case slot::restitution_distance_exponent: v = w_in * dF.c; break;
+          case slot::phi_c_restitution_slope: v = s.e != 0.0 ? d_phic * (s.e - p.e_ref) : 0.0; break;
+          default: break;
+        }
         J(i, k) = v;
       }
       r(i) *= w(i);
@@ -615,43 +710,8 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
   const char* who = "chialvo::fit_restitution";
   fit::lm_result o = fit_detail::solve(residuals, fit_detail::get(p0, slots), n, opt.max_iterations, opt.tolerance,
                                        slots, who);
-  double scatter2 = 0, chi2_dem = 0;
-  if (opt.weighted) {
-    // Alternate the fit and σ_m² (the root of Σ r_i²/(σ_i² + σ_m²) = N − m, which decreases in
-    // σ_m²; 0 when the DEM's errors alone already give χ²/dof ≤ 1) until σ_m² stops moving.
-    if (n <= m) throw domain_error("samples (weighted fit)", static_cast<double>(n), "> the number of fitted parameters");
-    const double dof = static_cast<double>(n - m);
-    lazy::vecx<Lazy> sig2(n), raw(n);
-    for (Eigen::Index i = 0; i < n; ++i) sig2(i) = std::pow(samples[static_cast<std::size_t>(i)].p_rel_err, 2);
-    bool converged = false;
-    for (int outer = 0; outer < 100; ++outer) {
-      raw = o.r.cwiseQuotient(w);
-      const auto excess = [&](double s2) { return (raw.array().square() / (sig2.array() + s2)).sum() - dof; };
-      double lo = 0, hi = raw.squaredNorm() / dof;  // excess(hi) < 0
-      if (excess(0.0) > 0.0) {
-        for (int b = 0; b < 200 && hi - lo > 1e-15 * hi; ++b) (excess(0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
-      } else {
-        hi = 0.0;
-      }
-      const double next = 0.5 * (lo + hi);
-      converged = outer > 0 && std::abs(next - scatter2) <= 1e-10 * std::max(next, 1e-12);
-      if (converged) break;  // o was fitted with the weights of scatter2
-      scatter2 = next;
-      for (Eigen::Index i = 0; i < n; ++i) w(i) = 1.0 / std::sqrt(sig2(i) + scatter2);
-      o = fit::levenberg_marquardt(residuals, o.x, n, {opt.max_iterations, opt.tolerance, who});
-    }
-    if (!converged) throw convergence_error(std::string(who) + ": the model scatter did not settle in 100 refits");
-    raw = o.r.cwiseQuotient(w);
-    chi2_dem = (raw.array().square() / sig2.array()).sum() / dof;
-  }
-  const lazy::vecx<Lazy> raw = o.r.cwiseQuotient(w);  // unweighted ln p̂ residuals for the report
-  const auto [rms, mx] = fit_detail::relative_errors(n, [&](Eigen::Index i) { return std::expm1(raw(i)); });
-  fit_report rep = fit_detail::finish(o, p0, slots, rms, mx);
-  rep.rms_residual = std::sqrt(raw.squaredNorm() / static_cast<double>(n));
-  rep.weighted = opt.weighted;
-  rep.model_scatter = std::sqrt(scatter2);
-  rep.chi2_reduced_dem = chi2_dem;
-  return rep;
+  return fit_detail::finish_weighted(residuals, o, w, samples, p0, slots, opt.weighted, opt.max_iterations,
+                                     opt.tolerance, who);
 }
 
 /// β and μ_e of the restitution factor alone, unweighted (restitution_fit_options defaults).

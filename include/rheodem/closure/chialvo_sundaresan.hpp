@@ -25,11 +25,12 @@
 //    μ(I) law with exponent m = 3/2. That code reads every constant from a case dictionary, so
 //    no published value of a_qs, a_int, b, φ_c or the friction constants was found.
 //  - calibrated here (defaults below), on the project's DEM by chialvo_fit.hpp: a_qs(μ_p), a_int,
-//    a_I, φ_c(μ_p) (φ_c0, φ_c∞, μ_ref), μ_c(μ_p) (μ_c0, μ_c∞, μ_ref), dmu, I0, with m = 1 kept, at
-//    e = 0.7; then the restitution terms at e = 0.5–0.9. They describe this project's linear
-//    spring–dashpot spheres; the paper's own values may differ. The form of φ_c(μ_p), μ_c(μ_p)
-//    and a_qs(μ_p) (exponential in μ_p) is ours, and so are the restitution factor and the e-shift
-//    of φ_c (params).
+//    a_I, the three exponents, φ_c(μ_p) (φ_c0, φ_c∞, μ_ref), μ_c(μ_p) (μ_c0, μ_c∞, μ_ref), dmu,
+//    I0, with m = 1 kept, and the restitution terms, all at once at e = 0.5–0.95. They describe
+//    this project's linear spring–dashpot spheres; the paper's own values may differ. The form of
+//    φ_c(μ_p), μ_c(μ_p) and a_qs(μ_p) (exponential in μ_p) is ours, and so are the restitution
+//    factor and the e-shift of φ_c (params); its effective restitution is Chialvo & Sundaresan's
+//    (2013).
 // Eigen-using functions are templates (template <int Lazy = 0>), instantiated only where called: flow_state.hpp.
 #pragma once
 
@@ -44,49 +45,51 @@
 namespace rheodem::closure::chialvo {
 
 struct params {
-  // Defaults: calibrated on the project's DEM (validation/medium, 2026-12-21) by chialvo_fit.hpp
-  // — the pressure and the stress ratio on the 71 training states at e = 0.7 (op_nu, op_kstar,
-  // models, rop_kt, op_mu: ν = 0.45–0.62, μ_p = 0.05–1.0, k* = 1e4–1e7), then the restitution
-  // terms on the 112 at e = 0.5–0.9 (+ op_e): fit_closures --model chialvo --a-qs law
-  // --jamming-shift --restitution-distance. Standard errors in docs/physics.md. The exponents are the model's (see the
-  // header comment).
+  // Defaults: calibrated on the project's DEM (validation/medium, 2026-12-21) by chialvo_fit.hpp,
+  // every constant at once on the 143 training states (op_nu, op_kstar, models, rop_kt, op_mu,
+  // op_e, op_edge: ν = 0.45–0.65, μ_p = 0–1.0, e = 0.5–0.95, k* = 1e4–1e7), weighted by the DEM's
+  // standard errors and a model scatter: fit_closures --model chialvo --a-qs law --exponents
+  // --joint. Standard errors in docs/physics.md. The three pressure exponents are fitted (the
+  // paper's are 2/3, 1/2 and 2; see the header comment and physics.md).
   // Jamming point φ_c(μ_p) = φ_c∞ + (φ_c0 − φ_c∞) exp(−μ_p/μ_ref), or phi_c_override if > 0.
-  double phi_c_0 = 0.6272;
-  double phi_c_inf = 0.5718;
-  double phi_c_mu_ref = 0.3955;
+  double phi_c_0 = 0.6270;
+  double phi_c_inf = 0.5725;
+  double phi_c_mu_ref = 0.3414;
   double phi_c_override = 0.0;
-  // Pressure asymptotes.
-  double a_qs = 0.1858, exp_qs = 2.0 / 3.0;
+  // Pressure asymptotes. exp_qs ≈ 1 is the linear growth of the static pressure of harmonic
+  // (linear-spring) packings above jamming.
+  double a_qs = 0.6090, exp_qs = 0.9715;
   // Friction dependence of the quasi-static prefactor (ours): a_qs(μ_p) = a_qs + (a_qs_0 − a_qs)
   // exp(−μ_p/a_qs_mu_ref), so a_qs is the μ_p → ∞ value; a_qs_mu_ref = 0: a_qs for every μ_p.
-  // Fitted per friction, our DEM's prefactor rises fourfold from μ_p = 0.1 to 1.0. The fit puts
-  // a_qs_0 on its bound 0 (± 0.016): no training state below μ_p = 0.1 is quasi-static, so the
-  // frictionless end is an extrapolation.
-  double a_qs_0 = 0.0, a_qs_mu_ref = 0.3196;
-  double a_int = 0.05987, exp_int = 0.5;
-  double a_inertial = 0.02229, exp_inertial = 2.0;
+  // Frictionless states above jamming (op_edge) fix the μ_p = 0 end: a_qs_0 = 0.25 ± 0.05.
+  double a_qs_0 = 0.2522, a_qs_mu_ref = 0.6134;
+  double a_int = 0.1354, exp_int = 0.6643;
+  double a_inertial = 0.05351, exp_inertial = 1.736;
   // Stress ratio μ = μ_c(μ_p) + dmu/(1 + (I0/I)^mu_exponent), μ_c(μ_p) = μ_c∞ + (μ_c0 − μ_c∞)
   // exp(−μ_p/μ_ref). mu_exponent = 1 is the Jop form; the Chialvo et al. implementation cited in
-  // docs/physics.md uses 3/2 (our DEM gives 1.40 ± 0.09 when it is fitted, with no gain in τ).
-  double mu_c_0 = 0.1655, mu_c_inf = 0.3828, mu_c_ref = 0.2004;
-  double dmu = 0.5640, I0 = 0.6564, mu_exponent = 1.0;
+  // docs/physics.md uses 3/2 (our DEM gave 1.40 ± 0.09 when it was fitted, with no gain in τ).
+  double mu_c_0 = 0.1566, mu_c_inf = 0.3886, mu_c_ref = 0.1765;
+  double dmu = 0.6411, I0 = 0.9350, mu_exponent = 1.0;
   // Restitution (ours: the paper's model has no e). The inertial asymptote is scaled by
-  //   F(e, μ_p, Δφ) = ((1 − e)/(1 − e_ref))^(−β (D/D_0)^c exp(−μ_p/μ_e)),  D = −Δφ = φ_c − ν,
+  //   F(e, μ_p, Δφ) = ((1 − e_eff)/(1 − e_ref))^(−β (D/D_0)^c exp(−μ_p/μ_e)),  D = −Δφ = φ_c − ν,
   // the kinetic-theory growth of a collisional pressure as the grains get elastic (p ∝ 1/(1 − e)
-  // for smooth spheres: β = 1), fading as the tangential dissipation of rough grains takes over
-  // (μ_e; the fit leaves it poorly determined, 7.5 ± 9.9: little fade within μ_p ≤ 1). F = 1 at
-  // e = e_ref, the restitution of the calibration above; β = 0 switches it off.
-  double e_ref = 0.7, restitution_exponent = 0.7391, restitution_mu_ref = 7.523;  // ± 0.065, ± 9.9
+  // for smooth spheres: β = 1). e_eff = e − a_f μ_p exp(−b_f μ_p) is an effective restitution that
+  // counts the energy friction takes in sliding collisions (restitution_friction_shift a_f,
+  // _decay b_f: the form of Chialvo & Sundaresan 2013, a_f = 3/2, b_f = 3): largest near μ_p = 1/b_f,
+  // small for smooth grains and for very rough ones, which stick and roll. With a_f > 0, F < 1 at
+  // e_ref for rough grains, so the main constants are calibrated with it (fit_pressure, restitution).
+  // a_f = 0: e_eff = e and F = 1 at e_ref. The fade exp(−μ_p/μ_e) is off with μ_e = 0 (the default:
+  // the effective restitution carries the friction dependence); β = 0 switches F off.
+  double e_ref = 0.7, restitution_exponent = 1.141, restitution_mu_ref = 0.0;  // β ± 0.071
+  double restitution_friction_shift = 1.5, restitution_friction_decay = 3.0;
   // The restitution exponent grows with the distance to jamming (ours): β → β (D/D_0)^c, D = φ_c − ν,
-  // D_0 = restitution_distance_ref (not fitted): collisional, kinetic-theory-like far from jamming
-  // (β (D/D_0)^c ≈ 1 at D ≈ 0.19), fading where the contact network carries the stress.
-  // c = 1.242 ± 0.19 (fit_restitution, distance); c = 0: the same β everywhere.
-  double restitution_distance_exponent = 1.242, restitution_distance_ref = 0.15;
+  // D_0 = restitution_distance_ref (not fitted): collisional, kinetic-theory-like far from jamming,
+  // fading where the contact network carries the stress. c = 1.012 ± 0.16; c = 0: one β everywhere.
+  double restitution_distance_exponent = 1.012, restitution_distance_ref = 0.15;
   // Restitution-dependent jamming point (ours): φ_c(μ_p, e) = φ_c(μ_p) + s (e − e_ref), s =
   // phi_c_restitution_slope, on the law or the override — elastic grains jam denser if s > 0.
-  // Linear, not in ln(1 − e), so that φ_c stays finite as e → 1. Fitted with β, μ_e and c by
-  // fit_restitution (jamming_slope, distance, weighted): s = 0.0046 ± 0.0012; 0 switches it off.
-  double phi_c_restitution_slope = 0.004637;
+  // Linear, not in ln(1 − e), so that φ_c stays finite as e → 1. s = 0.0030 ± 0.0008; 0: off.
+  double phi_c_restitution_slope = 0.002957;
   double strain_rate_floor = 1e-12;
 };
 
@@ -152,17 +155,34 @@ inline double restitution_distance_weight(double delta_phi, const params& p = {}
   return std::pow(-delta_phi / p.restitution_distance_ref, p.restitution_distance_exponent);
 }
 
-/// F(e, μ_p, Δφ) of the inertial asymptote (params: restitution); 1 when β = 0 or e = e_ref.
-/// Without Δφ (NaN), at the reference distance D_0 of the distance weight.
+/// e_eff = e − a_f μ_p exp(−b_f μ_p) (params: restitution_friction_shift a_f, _decay b_f): the
+/// restitution of smooth grains that would dissipate as much as these rough ones; exactly e at
+/// a_f = 0 or μ_p = 0.
+inline double effective_restitution(double e, double mu_p, const params& p = {}) {
+  if (p.restitution_friction_shift == 0.0) return e;
+  rheodem::detail::require_non_negative("restitution_friction_shift", p.restitution_friction_shift);
+  rheodem::detail::require_non_negative("restitution_friction_decay", p.restitution_friction_decay);
+  rheodem::detail::require_non_negative("mu_p", mu_p);
+  return e - p.restitution_friction_shift * mu_p * std::exp(-p.restitution_friction_decay * mu_p);
+}
+
+/// exp(−μ_p/μ_e) of the restitution exponent (params: restitution_mu_ref); 1 when μ_e = 0 (off).
+inline double restitution_fade(double mu_p, const params& p = {}) {
+  if (p.restitution_mu_ref == 0.0) return 1.0;
+  rheodem::detail::require_positive("restitution_mu_ref", p.restitution_mu_ref);
+  return std::exp(-mu_p / p.restitution_mu_ref);
+}
+
+/// F(e, μ_p, Δφ) of the inertial asymptote (params: restitution); 1 when β = 0, and at e = e_ref
+/// when a_f = 0. Without Δφ (NaN), at the reference distance D_0 of the distance weight.
 inline double restitution_factor(double e, double mu_p, const params& p = {},
                                  double delta_phi = std::numeric_limits<double>::quiet_NaN()) {
   if (p.restitution_exponent == 0.0) return 1.0;
   rheodem::detail::require_open("e (with a restitution dependence)", e, 0.0, 1.0);
   rheodem::detail::require_open("e_ref", p.e_ref, 0.0, 1.0);
-  rheodem::detail::require_positive("restitution_mu_ref", p.restitution_mu_ref);
   rheodem::detail::require_non_negative("mu_p", mu_p);
-  return std::pow((1.0 - e) / (1.0 - p.e_ref), -p.restitution_exponent * restitution_distance_weight(delta_phi, p) *
-                                                   std::exp(-mu_p / p.restitution_mu_ref));
+  return std::pow((1.0 - effective_restitution(e, mu_p, p)) / (1.0 - p.e_ref),
+                  -p.restitution_exponent * restitution_distance_weight(delta_phi, p) * restitution_fade(mu_p, p));
 }
 
 /// a_qs(μ_p)/a_qs, the factor of the quasi-static asymptote (params: a_qs_0, a_qs_mu_ref); 1 when

@@ -41,15 +41,15 @@ namespace rheodem::closure::op_closure {
 
 struct params {
   // Plateau ρ_max = 1 − exp(−(μ_p/μ_ρ)^q (k*/k_ref)^b). Standard errors of the fit (defaults):
-  double plateau_mu_ref = 0.32586;           // μ_ρ   ± 0.017
-  double plateau_friction_exponent = 1.2517; // q     ± 0.062
-  double plateau_kstar_exponent = 0.17452;   // b     ± 0.032
+  double plateau_mu_ref = 0.35304;           // μ_ρ   ± 0.022
+  double plateau_friction_exponent = 0.98642; // q    ± 0.050
+  double plateau_kstar_exponent = 0.16682;   // b     ± 0.027
   // Width s = s_0 (k*/k_ref)^(−a_k) exp(c_e (e_ref − e)) (μ_p/μ_s)^(c_μ) of the rise in χ.
-  double width = 0.026818;                   // s_0   ± 0.0011
-  double width_kstar_exponent = 0.26660;     // a_k   ± 0.020
-  double width_restitution = 1.7543;         // c_e   ± 0.13
-  double width_friction_exponent = 0.42250;  // c_μ   ± 0.026
-  double rise_exponent = 2.0052;             // n     ± 0.045
+  double width = 0.024517;                   // s_0   ± 0.0011
+  double width_kstar_exponent = 0.28538;     // a_k   ± 0.021
+  double width_restitution = 1.9865;         // c_e   ± 0.13
+  double width_friction_exponent = 0.52648;  // c_μ   ± 0.025
+  double rise_exponent = 1.8985;             // n     ± 0.041
   // Reference scales (not fitted): where the powers above equal 1.
   double kstar_ref = 1e5, e_ref = 0.7, mu_ref = 0.5;
   // The jamming point φ_c(μ_p, e) (chialvo::jamming_fraction): the Chialvo closure's defaults.
