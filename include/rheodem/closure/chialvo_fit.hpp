@@ -374,49 +374,27 @@ inline fit_report finish(const lazy::type<fit::lm_result, Lazy>& o, params fitte
   return rep;
 }
 
-/// The end of a fit on ln p̂ whose residuals are multiplied by w (all 1 unweighted): weighted,
-/// alternate the fit and σ_m² (the root of Σ r_i²/(σ_i² + σ_m²) = N − m, which decreases in σ_m²;
-/// 0 when the DEM's errors alone already give χ²/dof ≤ 1) until σ_m² stops moving, setting
-/// w = 1/√(σ_i² + σ_m²); then the report, with the unweighted residuals' errors.
+/// The end of a fit on ln p̂ whose residuals are multiplied by w (all 1 unweighted): weighted, the
+/// model scatter and the weights from the samples' p_rel_err (fit::fit_model_scatter); then the
+/// report, with the unweighted residuals' errors.
 template <class Residuals, class Vector>
 fit_report finish_weighted(Residuals&& residuals, fit::lm_result& o, Vector& w, std::span<const sample> samples,
                            const params& p0, const std::vector<slot>& slots, bool weighted, int max_iterations,
                            double tolerance, const char* who) {
-  const Eigen::Index n = o.r.size(), m = o.x.size();
-  double scatter2 = 0, chi2_dem = 0;
+  const Eigen::Index n = o.r.size();
+  fit::model_scatter_result sc;
   if (weighted) {
-    if (n <= m) throw domain_error("samples (weighted fit)", static_cast<double>(n), "> the number of fitted parameters");
-    const double dof = static_cast<double>(n - m);
-    Vector sig2(n), raw(n);
+    Vector sig2(n);
     for (Eigen::Index i = 0; i < n; ++i) sig2(i) = std::pow(samples[static_cast<std::size_t>(i)].p_rel_err, 2);
-    bool converged = false;
-    for (int outer = 0; outer < 100; ++outer) {
-      raw = o.r.cwiseQuotient(w);
-      const auto excess = [&](double s2) { return (raw.array().square() / (sig2.array() + s2)).sum() - dof; };
-      double lo = 0, hi = raw.squaredNorm() / dof;  // excess(hi) < 0
-      if (excess(0.0) > 0.0) {
-        for (int b = 0; b < 200 && hi - lo > 1e-15 * hi; ++b) (excess(0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
-      } else {
-        hi = 0.0;
-      }
-      const double next = 0.5 * (lo + hi);
-      converged = outer > 0 && std::abs(next - scatter2) <= 1e-10 * std::max(next, 1e-12);
-      if (converged) break;  // o was fitted with the weights of scatter2
-      scatter2 = next;
-      for (Eigen::Index i = 0; i < n; ++i) w(i) = 1.0 / std::sqrt(sig2(i) + scatter2);
-      o = fit::levenberg_marquardt(residuals, o.x, n, {max_iterations, tolerance, who});
-    }
-    if (!converged) throw convergence_error(std::string(who) + ": the model scatter did not settle in 100 refits");
-    raw = o.r.cwiseQuotient(w);
-    chi2_dem = (raw.array().square() / sig2.array()).sum() / dof;
+    sc = fit::fit_model_scatter(residuals, o, w, sig2, {max_iterations, tolerance, who});
   }
   const Vector raw = o.r.cwiseQuotient(w);  // unweighted ln p̂ residuals for the report
   const auto [rms, mx] = relative_errors(n, [&](Eigen::Index i) { return std::expm1(raw(i)); });
   fit_report rep = finish(o, p0, slots, rms, mx);
   rep.rms_residual = std::sqrt(raw.squaredNorm() / static_cast<double>(n));
   rep.weighted = weighted;
-  rep.model_scatter = std::sqrt(scatter2);
-  rep.chi2_reduced_dem = chi2_dem;
+  rep.model_scatter = std::sqrt(sc.scatter2);
+  rep.chi2_reduced_dem = sc.chi2_reduced;
   return rep;
 }
 

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "rheodem/closure/detail/lazy.hpp"
@@ -87,6 +88,48 @@ lm_result levenberg_marquardt(Model&& model, lazy::type_for<Eigen::VectorXd, Mod
   }
   throw convergence_error(std::string(opt.who) + ": no convergence in " + std::to_string(opt.max_iterations) +
                           " iterations");
+}
+
+/// σ_m² and χ²/dof of a weighted fit (chialvo_fit.hpp, order_parameter_closure_fit.hpp).
+struct model_scatter_result {
+  double scatter2 = 0;      ///< σ_m², the model's own scatter added to the data's errors
+  double chi2_reduced = 0;  ///< χ²/dof at the fit with the data's errors alone (σ_m = 0)
+};
+
+/// The weights of a fit whose residuals `model` multiplies by w (all 1 at the start), set to
+/// w_i = 1/√(σ_i² + σ_m²) with σ_i² = sigma2(i) the data's own (relative) variances and σ_m² the
+/// root of Σ r_i²/(σ_i² + σ_m²) = N − m, which decreases in σ_m² (0 when the data's errors alone
+/// already give χ²/dof ≤ 1): alternates that root and a refit of `o` from its parameters until
+/// σ_m² stops moving. The DEM's error bars then fix the relative weights, σ_m their scale, and the
+/// standard errors follow from the weights. w and o are updated in place.
+template <class Model, class Vector>
+model_scatter_result fit_model_scatter(Model&& model, lm_result& o, Vector& w, const Vector& sigma2,
+                                       const lm_options& opt) {
+  const Eigen::Index n = o.r.size(), m = o.x.size();
+  if (n <= m) throw domain_error("samples (weighted fit)", static_cast<double>(n), "> the number of fitted parameters");
+  const double dof = static_cast<double>(n - m);
+  Vector raw(n);
+  double scatter2 = 0;
+  bool converged = false;
+  for (int outer = 0; outer < 100; ++outer) {
+    raw = o.r.cwiseQuotient(w);
+    const auto excess = [&](double s2) { return (raw.array().square() / (sigma2.array() + s2)).sum() - dof; };
+    double lo = 0, hi = raw.squaredNorm() / dof;  // excess(hi) < 0
+    if (excess(0.0) > 0.0) {
+      for (int b = 0; b < 200 && hi - lo > 1e-15 * hi; ++b) (excess(0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
+    } else {
+      hi = 0.0;
+    }
+    const double next = 0.5 * (lo + hi);
+    converged = outer > 0 && std::abs(next - scatter2) <= 1e-10 * std::max(next, 1e-12);
+    if (converged) break;  // o was fitted with the weights of scatter2
+    scatter2 = next;
+    for (Eigen::Index i = 0; i < n; ++i) w(i) = 1.0 / std::sqrt(sigma2(i) + scatter2);
+    o = levenberg_marquardt(model, o.x, n, opt);
+  }
+  if (!converged) throw convergence_error(std::string(opt.who) + ": the model scatter did not settle in 100 refits");
+  raw = o.r.cwiseQuotient(w);
+  return {scatter2, (raw.array().square() / sigma2.array()).sum() / dof};
 }
 
 }  // namespace rheodem::closure::fit

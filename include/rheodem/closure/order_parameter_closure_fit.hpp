@@ -157,34 +157,15 @@ inline fit_report fit(std::span<const sample> samples, const params& start = {},
   const char* who = "op_closure::fit";
   fit::lm_result o = fit::levenberg_marquardt(residuals, fd::get(start), n, {opt.max_iterations, opt.tolerance, who});
   double scatter2 = 0, chi2_dem = 0;
-  if (opt.weighted) {
-    // alternate the fit and σ_m² (root of Σ r_i²/(σ_i² + σ_m²) = N − m) until σ_m² settles
-    const double dof = static_cast<double>(n - m);
-    lazy::vecx<Lazy> sig2(n), raw(n);
+  if (opt.weighted) {  // σ_m² and the weights (fit::fit_model_scatter)
+    lazy::vecx<Lazy> sig2(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       const sample& s = samples[static_cast<std::size_t>(i)];
       sig2(i) = std::pow(s.op_err / s.op, 2);
     }
-    bool converged = false;
-    for (int outer = 0; outer < 100; ++outer) {
-      raw = o.r.cwiseQuotient(w);
-      const auto excess = [&](double s2) { return (raw.array().square() / (sig2.array() + s2)).sum() - dof; };
-      double lo = 0, hi = raw.squaredNorm() / dof;
-      if (excess(0.0) > 0.0) {
-        for (int b = 0; b < 200 && hi - lo > 1e-15 * hi; ++b) (excess(0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
-      } else {
-        hi = 0.0;
-      }
-      const double next = 0.5 * (lo + hi);
-      converged = outer > 0 && std::abs(next - scatter2) <= 1e-10 * std::max(next, 1e-12);
-      if (converged) break;
-      scatter2 = next;
-      for (Eigen::Index i = 0; i < n; ++i) w(i) = 1.0 / std::sqrt(sig2(i) + scatter2);
-      o = fit::levenberg_marquardt(residuals, o.x, n, {opt.max_iterations, opt.tolerance, who});
-    }
-    if (!converged) throw convergence_error(std::string(who) + ": the model scatter did not settle in 100 refits");
-    raw = o.r.cwiseQuotient(w);
-    chi2_dem = (raw.array().square() / sig2.array()).sum() / dof;
+    const fit::model_scatter_result sc = fit::fit_model_scatter(residuals, o, w, sig2, {opt.max_iterations, opt.tolerance, who});
+    scatter2 = sc.scatter2;
+    chi2_dem = sc.chi2_reduced;
   }
   const Eigen::ColPivHouseholderQR<lazy::matx<Lazy>> qr(o.J);
   if (qr.rank() < m)
