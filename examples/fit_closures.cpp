@@ -176,6 +176,10 @@ int run_chialvo(const rheodem::cli::parser& args) {
     std::vector<chialvo::sample> all;
     for (const auto& x : all_e) all.push_back(chialvo::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, x.e, x.p_err));
     popt.restitution = popt.restitution_distance = popt.jamming_slope = popt.weighted = true;
+    std::set<double> all_mus;  // auto modes: as much of the laws as the frictions of every row determine
+    for (const auto& x : all_e) all_mus.insert(x.mu);
+    popt.phi_c = law_mode(phi_mode, all_mus.size());
+    fopt.mu_c = law_mode(mu_mode, all_mus.size());
     start.restitution_exponent = 1.0;
     const auto cal = chialvo::calibrate(all, start, popt, fopt);
     return write_chialvo(all_e, start, cal, nullptr, all_e, rho_s, d, gdot, true);

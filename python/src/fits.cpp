@@ -293,6 +293,10 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
         joint_samples.push_back(ch::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, x.e, x.p_err));
       });
     popt.restitution = popt.restitution_distance = popt.jamming_slope = popt.weighted = true;
+    std::set<double> all_mus;  // auto modes: as much of the laws as the frictions of every row determine
+    for (const auto& x : all_e) all_mus.insert(x.mu);
+    popt.phi_c = law_mode(phi_c, "phi_c", all_mus.size());
+    fopt.mu_c = law_mode(mu_c, "mu_c", all_mus.size());
     st = all_e;  // the report's states and errors: every row
   }
   ch::calibration cal;
