@@ -47,7 +47,7 @@
 
 #include "cli.hpp"
 #include "mpi_support.hpp"
-#include "rheodem/closure/chialvo_fit.hpp"
+#include "rheodem/closure/chialvo_pipeline.hpp"
 #include "rheodem/closure/fit.hpp"
 #include "rheodem/closure/mu_i_fit.hpp"
 #include "rheodem/closure/order_parameter_closure_fit.hpp"
@@ -73,19 +73,16 @@ Eigen::Matrix3d tensor(const table& t, const std::string& prefix, std::size_t i)
 
 namespace chialvo = rheodem::closure::chialvo;
 
-chialvo::friction_law_fit law_mode(const std::string& name, std::size_t distinct_mu) {
+/// --phi-c / --mu-c MODE; auto: nullopt (chialvo::law_or_auto decides from the frictions).
+std::optional<chialvo::friction_law_fit> law_mode(const std::string& name) {
   if (name == "fixed") return chialvo::friction_law_fit::fixed;
   if (name == "single") return chialvo::friction_law_fit::single;
   if (name == "end-points") return chialvo::friction_law_fit::end_points;
   if (name == "law") return chialvo::friction_law_fit::law;
-  // auto: as much of the law as the distinct friction coefficients determine
-  return distinct_mu >= 3 ? chialvo::friction_law_fit::law
-                          : (distinct_mu == 2 ? chialvo::friction_law_fit::end_points : chialvo::friction_law_fit::single);
+  return std::nullopt;
 }
 
-struct dem_state {
-  double nu, mu, kstar, p, tau, e = 0.7, p_err = 0.0;
-};
+using chialvo::dem_state;
 
 void write_report(rheodem::io::json_writer& j, const char* key, const chialvo::fit_report& r) {
   j.begin_object(key).value("iterations", r.iterations).value("rms_residual", r.rms_residual);
@@ -114,112 +111,54 @@ std::vector<std::string> csv_paths(const rheodem::cli::parser& args) {
   return out;
 }
 
-int write_chialvo(const std::vector<dem_state>& st, const chialvo::params& start, const chialvo::calibration& cal,
-                  const chialvo::fit_report* rest, const std::vector<dem_state>& all_e, double rho_s, double d,
-                  double gdot, bool joint);
-
+/// --model chialvo: the library's pipeline (closure/chialvo_pipeline.hpp) on the rows of every
+/// file, then its report.
 int run_chialvo(const rheodem::cli::parser& args) {
-  const double e_sel = args.get_double("--e", 0.7, 0.0, 1.0, true, false);
-  const double nu_min = args.get_double("--nu-min", 0.0, 0.0, 1.0), nu_max = args.get_double("--nu-max", 1.0, 0.0, 1.0);
-  const double rho_s = args.get_double("--rho-s", 6.0 / std::numbers::pi, 0.0, 1e30, true);
-  const double d = args.get_double("--d", 1.0, 0.0, 1e30, true), gdot = args.get_double("--gdot", 1.0, 0.0, 1e30, true);
+  chialvo::pipeline_options opt;
+  opt.e = args.get_double("--e", 0.7, 0.0, 1.0, true, false);
+  opt.nu_min = args.get_double("--nu-min", 0.0, 0.0, 1.0), opt.nu_max = args.get_double("--nu-max", 1.0, 0.0, 1.0);
+  opt.rho_s = args.get_double("--rho-s", 6.0 / std::numbers::pi, 0.0, 1e30, true);
+  opt.d = args.get_double("--d", 1.0, 0.0, 1e30, true), opt.gdot = args.get_double("--gdot", 1.0, 0.0, 1e30, true);
   const std::vector<std::string> modes = {"auto", "fixed", "single", "end-points", "law"};
-  const std::string phi_mode = args.get_string("--phi-c", "auto", modes), mu_mode = args.get_string("--mu-c", "auto", modes);
-  const std::string qs_mode = args.get_string("--a-qs", "fixed", {"fixed", "law"});  // law: a_qs(μ_p), ≥ 3 frictions
-  std::vector<dem_state> st, all_e;
-  std::set<std::tuple<double, double, double, double>> seen;
-  bool have_p_err = true;  // every file has p_err: --jamming-shift is weighted by it
+  opt.phi_c = law_mode(args.get_string("--phi-c", "auto", modes));
+  opt.mu_c = law_mode(args.get_string("--mu-c", "auto", modes));
+  // law: a_qs(μ_p), ≥ 3 frictions
+  opt.a_qs = args.get_string("--a-qs", "fixed", {"fixed", "law"}) == "law" ? chialvo::friction_law_fit::law
+                                                                          : chialvo::friction_law_fit::fixed;
+  opt.exponents = args.has("--exponents"), opt.mu_exponent = args.has("--mu-exponent");
+  opt.restitution = args.has("--restitution"), opt.jamming_shift = args.has("--jamming-shift");
+  opt.restitution_distance = args.has("--restitution-distance"), opt.joint = args.has("--joint");
+  opt.friction_shift = args.get_double("--restitution-friction-shift", 1.5, 0.0, 10.0);
+  opt.friction_decay = args.get_double("--restitution-friction-decay", 3.0, 0.0, 100.0);
+  std::vector<dem_state> rows;
+  opt.have_p_err = true;  // every file has p_err: --jamming-shift and --joint are weighted by it
   for (const std::string& path : csv_paths(args)) {
     const table t = read_csv(path);
     const auto &nu = column(t, "nu"), &mu = column(t, "mu"), &ks = column(t, "kstar");
     const auto &p = column(t, "p"), &tau = column(t, "tau");
     const bool has_e = t.has("e"), has_err = t.has("p_err");
-    have_p_err = have_p_err && has_err;
-    for (std::size_t i = 0; i < nu.size(); ++i) {
-      const double e = has_e ? t.column("e")[i] : e_sel;
-      if (nu[i] < nu_min || nu[i] > nu_max) continue;
-      if (!seen.insert({nu[i], mu[i], ks[i], e}).second) continue;
-      all_e.push_back({nu[i], mu[i], ks[i], p[i], tau[i], e, has_err ? t.column("p_err")[i] : 0.0});  // every e
-      if (std::abs(e - e_sel) > 1e-12) continue;
-      st.push_back({nu[i], mu[i], ks[i], p[i], tau[i], e});
-    }
+    opt.have_p_err = opt.have_p_err && has_err;
+    for (std::size_t i = 0; i < nu.size(); ++i)
+      rows.push_back({nu[i], mu[i], ks[i], p[i], tau[i], has_e ? t.column("e")[i] : opt.e,
+                      has_err ? t.column("p_err")[i] : 0.0});
   }
-  std::vector<chialvo::sample> samples;
-  std::set<double> mus;
-  for (const auto& x : st) {
-    samples.push_back(chialvo::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot));
-    mus.insert(x.mu);
-  }
-  chialvo::pressure_fit_options popt;
-  popt.exponents = args.has("--exponents");
-  popt.phi_c = law_mode(phi_mode, mus.size());
-  popt.a_qs = qs_mode == "law" ? chialvo::friction_law_fit::law : chialvo::friction_law_fit::fixed;
-  chialvo::friction_fit_options fopt;
-  fopt.exponent = args.has("--mu-exponent");
-  fopt.mu_c = law_mode(mu_mode, mus.size());
-  chialvo::params start{};
-  start.restitution_exponent = 0.0;  // the main calibration is at e = --e: no restitution dependence
-  start.phi_c_restitution_slope = 0.0;
-  start.e_ref = e_sel;
-  // --joint: every constant at once on the rows at every e, weighted by p_err, with the effective
-  // restitution e_eff = e - a_f mu_p exp(-b_f mu_p) (F != 1 at e_ref, so no main fit at e_ref alone);
-  // otherwise e_eff = e, as the sequential fits assume.
-  const bool joint = args.has("--joint");
-  if (joint && (args.has("--restitution") || args.has("--jamming-shift") || args.has("--restitution-distance")))
-    throw rheodem::configuration_error("--joint fits the restitution terms itself: drop --restitution, --jamming-shift "
-                                       "and --restitution-distance");
-  start.restitution_friction_shift = joint ? args.get_double("--restitution-friction-shift", 1.5, 0.0, 10.0) : 0.0;
-  start.restitution_friction_decay = args.get_double("--restitution-friction-decay", 3.0, 0.0, 100.0);
-  start.restitution_mu_ref = 0.0;  // no fade unless fit_restitution fits one
-  if (joint) {
-    if (!have_p_err) throw rheodem::configuration_error("--joint needs a p_err column in every file (the weights)");
-    std::vector<chialvo::sample> all;
-    for (const auto& x : all_e) all.push_back(chialvo::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, x.e, x.p_err));
-    popt.restitution = popt.restitution_distance = popt.jamming_slope = popt.weighted = true;
-    std::set<double> all_mus;  // auto modes: as much of the laws as the frictions of every row determine
-    for (const auto& x : all_e) all_mus.insert(x.mu);
-    popt.phi_c = law_mode(phi_mode, all_mus.size());
-    fopt.mu_c = law_mode(mu_mode, all_mus.size());
-    start.restitution_exponent = 1.0;
-    const auto cal = chialvo::calibrate(all, start, popt, fopt);
-    return write_chialvo(all_e, start, cal, nullptr, all_e, rho_s, d, gdot, true);
-  }
-  const auto cal = chialvo::calibrate(samples, start, popt, fopt);
-  // --restitution: β and μ_e of the restitution factor on the states at every e, the rest kept;
-  // --jamming-shift: with the slope of φ_c(μ_p, e), weighted by p_err where every file has it
-  std::optional<chialvo::fit_report> rest;
-  if (args.has("--restitution-distance") && !args.has("--restitution") && !args.has("--jamming-shift"))
-    throw rheodem::configuration_error("--restitution-distance needs --restitution or --jamming-shift");
-  if (args.has("--restitution") || args.has("--jamming-shift")) {
-    chialvo::restitution_fit_options ropt;
-    ropt.jamming_slope = args.has("--jamming-shift");
-    ropt.distance = args.has("--restitution-distance");
-    ropt.weighted = ropt.jamming_slope && have_p_err;
-    std::vector<chialvo::sample> all;
-    for (const auto& x : all_e)
-      all.push_back(chialvo::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, x.e, ropt.weighted ? x.p_err : 0.0));
-    rest = chialvo::fit_restitution(all, cal.fitted, ropt);
-  }
-  return write_chialvo(st, start, cal, rest ? &*rest : nullptr, all_e, rho_s, d, gdot, false);
-}
-
-/// The chialvo report: the fits, the constants, the errors on `st` before and after.
-int write_chialvo(const std::vector<dem_state>& st, const chialvo::params& start, const chialvo::calibration& cal,
-                  const chialvo::fit_report* rest, const std::vector<dem_state>& all_e, double rho_s, double d,
-                  double gdot, bool joint) {
-  const chialvo::params& fitted = rest ? rest->fitted : cal.fitted;
-  const auto e0 = chialvo::model_errors(st, start, rho_s, d, gdot), e1 = chialvo::model_errors(st, fitted, rho_s, d, gdot);
+  const chialvo::pipeline_result res = chialvo::calibrate_dem(rows, opt);
+  const std::vector<dem_state>& st = res.states;
+  const chialvo::params& fitted = res.fitted();
+  const auto e0 = chialvo::model_errors(st, res.start, opt.rho_s, opt.d, opt.gdot);
+  const auto e1 = chialvo::model_errors(st, fitted, opt.rho_s, opt.d, opt.gdot);
   const auto &m0 = e0.predicted, &m1 = e1.predicted;
   rheodem::io::json_writer j(std::cout);
   j.begin_object().value("model", "chialvo").value("samples", st.size());
-  if (joint) j.value("joint", true);
-  write_report(j, "pressure_fit", cal.pressure);
-  write_report(j, "friction_fit", cal.friction);
-  if (rest) {
-    write_report(j, "restitution_fit", *rest);
-    j.value("restitution_samples", all_e.size());
-    write_errors(j, "errors_all_e_without_restitution", chialvo::model_errors(all_e, cal.fitted, rho_s, d, gdot));
-    write_errors(j, "errors_all_e_fitted", chialvo::model_errors(all_e, fitted, rho_s, d, gdot));
+  if (res.joint) j.value("joint", true);
+  write_report(j, "pressure_fit", res.cal.pressure);
+  write_report(j, "friction_fit", res.cal.friction);
+  if (res.restitution) {
+    write_report(j, "restitution_fit", *res.restitution);
+    j.value("restitution_samples", res.all_e.size());
+    write_errors(j, "errors_all_e_without_restitution",
+                 chialvo::model_errors(res.all_e, res.cal.fitted, opt.rho_s, opt.d, opt.gdot));
+    write_errors(j, "errors_all_e_fitted", chialvo::model_errors(res.all_e, fitted, opt.rho_s, opt.d, opt.gdot));
   }
   const auto& q = fitted;
   j.begin_object("params")

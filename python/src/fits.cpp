@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "common.hpp"
-#include "rheodem/closure/chialvo_fit.hpp"
+#include "rheodem/closure/chialvo_pipeline.hpp"
 #include "rheodem/closure/fit.hpp"
 #include "rheodem/closure/mu_i_fit.hpp"
 #include "rheodem/core/error.hpp"
@@ -196,27 +196,20 @@ py::dict stress_coefficients(const py::object& sigma, const py::object& sigma_fl
 
 // ---- chialvo_calibrate -------------------------------------------------------------------------
 
-/// --phi-c / --mu-c MODE; auto: as much of the law as the distinct friction coefficients
-/// determine (fit_closures.cpp law_mode).
-ch::friction_law_fit law_mode(const std::string& name, const char* option, std::size_t distinct_mu) {
+/// --phi-c / --mu-c MODE; auto: nullopt (chialvo::law_or_auto decides from the frictions, as in
+/// fit_closures).
+std::optional<ch::friction_law_fit> law_mode(const std::string& name, const char* option) {
   if (name == "fixed") return ch::friction_law_fit::fixed;
   if (name == "single") return ch::friction_law_fit::single;
   if (name == "end-points" || name == "end_points") return ch::friction_law_fit::end_points;
   if (name == "law") return ch::friction_law_fit::law;
   if (name != "auto")
     throw py::value_error(std::string(option) + " = '" + name + "': must be one of 'auto', 'fixed', 'single', 'end-points', 'law'");
-  return distinct_mu >= 3 ? ch::friction_law_fit::law
-                          : (distinct_mu == 2 ? ch::friction_law_fit::end_points : ch::friction_law_fit::single);
+  return std::nullopt;
 }
 
-struct dem_state {
-  double nu, mu, kstar, p, tau;
-  std::size_t row;  ///< in the input arrays, for error messages
-  double e = 0.7, p_err = 0.0;
-};
-
 /// The library's chialvo::model_errors as fit_closures' error object.
-py::dict model_errors(const std::vector<dem_state>& st, const ch::params& prm, double rho_s, double d, double gdot,
+py::dict model_errors(const std::vector<ch::dem_state>& st, const ch::params& prm, double rho_s, double d, double gdot,
                       std::vector<std::pair<double, double>>& out) {
   ch::model_error_summary e = ch::model_errors(st, prm, rho_s, d, gdot);
   out = std::move(e.predicted);
@@ -224,6 +217,9 @@ py::dict model_errors(const std::vector<dem_state>& st, const ch::params& prm, d
                   "tau_max_relative"_a = e.tau_max);
 }
 
+/// fit_closures --model chialvo on numpy columns: the library's pipeline (closure/
+/// chialvo_pipeline.hpp), with the flag combinations checked as ValueErrors naming the keywords and
+/// every row it uses checked first, so that a bad value is reported with its index.
 py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const py::object& kstar_, const py::object& p_,
                            const py::object& tau_, const py::object& e_, double e_filter, double nu_min, double nu_max,
                            const std::string& phi_c, const std::string& mu_c, bool exponents, bool mu_exponent,
@@ -238,105 +234,73 @@ py::dict chialvo_calibrate(const py::object& nu_, const py::object& mu_, const p
   rheodem::detail::require_half_open("rho_s", rho_s, 0.0, 1e30);
   rheodem::detail::require_half_open("d", d, 0.0, 1e30);
   rheodem::detail::require_half_open("gdot", gdot, 0.0, 1e30);
-  require_closed("restitution_friction_shift", friction_shift, 0.0, 10.0);  // the example's ranges
+  require_closed("restitution_friction_shift", friction_shift, 0.0, 10.0);
   require_closed("restitution_friction_decay", friction_decay, 0.0, 100.0);
   const auto [nu, mu, ks, p, tau] =
       to_columns<5>({{{nu_, "nu"}, {mu_, "mu"}, {kstar_, "kstar"}, {p_, "p"}, {tau_, "tau"}}});
   column e(nu.size(), e_filter);
   if (!e_.is_none()) e = to_columns<2>({{{nu_, "nu"}, {e_, "e"}}})[1];
-  // p_err (the example's column, where every file has it) weights jamming_shift
+  // p_err (the example's column, where every file has it) weights jamming_shift and joint
   column p_err(nu.size(), 0.0);
   if (!p_err_.is_none()) p_err = to_columns<2>({{{nu_, "nu"}, {p_err_, "p_err"}}})[1];
 
-  // rows of restitution e_filter and nu_min <= nu <= nu_max; a repeated (nu, mu, kstar, e) once
-  // (restitution: also every row at any e, for the restitution factor)
-  std::vector<dem_state> st, all_e;
-  std::set<std::tuple<double, double, double, double>> seen;
-  for (std::size_t i = 0; i < nu.size(); ++i) {
-    if (nu[i] < nu_min || nu[i] > nu_max) continue;
-    if (!seen.insert({nu[i], mu[i], ks[i], e[i]}).second) continue;
-    all_e.push_back({nu[i], mu[i], ks[i], p[i], tau[i], i, e[i], p_err[i]});
-    if (std::abs(e[i] - e_filter) > 1e-12) continue;
-    st.push_back({nu[i], mu[i], ks[i], p[i], tau[i], i, e[i]});
-  }
-  std::vector<ch::sample> samples;
-  std::set<double> mus;
-  for (const auto& x : st) {
-    at_element(x.row, nu.size(), [&] { samples.push_back(ch::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot)); });
-    mus.insert(x.mu);
-  }
-  ch::pressure_fit_options popt;
-  popt.exponents = exponents;
-  popt.phi_c = law_mode(phi_c, "phi_c", mus.size());
+  ch::pipeline_options opt;
+  opt.e = e_filter, opt.nu_min = nu_min, opt.nu_max = nu_max;
+  opt.phi_c = law_mode(phi_c, "phi_c");
+  opt.mu_c = law_mode(mu_c, "mu_c");
   if (a_qs != "fixed" && a_qs != "law") throw py::value_error("a_qs = '" + a_qs + "': must be 'fixed' or 'law'");
-  popt.a_qs = a_qs == "law" ? ch::friction_law_fit::law : ch::friction_law_fit::fixed;
-  ch::friction_fit_options fopt;
-  fopt.exponent = mu_exponent;
-  fopt.mu_c = law_mode(mu_c, "mu_c", mus.size());
-  // as the example: the calibration at e = e_filter, without a restitution factor; joint: every
-  // constant at once on the rows at every e, with the effective restitution's friction shift
-  ch::params start = start_ ? *start_ : ch::params{};
-  if (!start_) {
-    start.restitution_exponent = joint ? 1.0 : 0.0, start.phi_c_restitution_slope = 0.0, start.e_ref = e_filter;
-    start.restitution_friction_shift = joint ? friction_shift : 0.0;
-    start.restitution_friction_decay = friction_decay;
-    start.restitution_mu_ref = 0.0;
-  }
+  opt.a_qs = a_qs == "law" ? ch::friction_law_fit::law : ch::friction_law_fit::fixed;
+  opt.exponents = exponents, opt.mu_exponent = mu_exponent;
+  opt.restitution = restitution, opt.jamming_shift = jamming_shift, opt.restitution_distance = restitution_distance;
+  opt.joint = joint, opt.friction_shift = friction_shift, opt.friction_decay = friction_decay;
+  opt.have_p_err = !p_err_.is_none();
+  opt.rho_s = rho_s, opt.d = d, opt.gdot = gdot;
+  opt.start = start_;
+  if (restitution_distance && !restitution && !jamming_shift)
+    throw py::value_error("restitution_distance needs restitution or jamming_shift (as --restitution-distance)");
   if (joint && (restitution || jamming_shift || restitution_distance))
     throw py::value_error("joint fits the restitution terms itself: drop restitution, jamming_shift and "
                           "restitution_distance (as --joint)");
-  if (joint && p_err_.is_none()) throw py::value_error("joint needs p_err (the weights; as --joint)");
-  std::vector<ch::sample> joint_samples;
-  if (joint) {
-    for (const auto& x : all_e)
-      at_element(x.row, nu.size(), [&] {
-        joint_samples.push_back(ch::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, x.e, x.p_err));
+  if (joint && !opt.have_p_err) throw py::value_error("joint needs p_err (the weights; as --joint)");
+
+  std::vector<ch::dem_state> rows(nu.size());
+  for (std::size_t i = 0; i < nu.size(); ++i) rows[i] = {nu[i], mu[i], ks[i], p[i], tau[i], e[i], p_err[i]};
+  const ch::pipeline_selection sel = ch::select_states(rows, opt);
+  // each row as the pipeline will make it a sample: the main fit's (at e_filter, or every row
+  // joint, with e and p_err), and the restitution fit's (every row, with p_err when weighted)
+  const auto check = [&](const std::vector<ch::dem_state>& st, const std::vector<std::size_t>& at, bool with_e,
+                         bool with_err) {
+    for (std::size_t k = 0; k < st.size(); ++k)
+      at_element(at[k], nu.size(), [&] {
+        const ch::dem_state& x = st[k];
+        (void)ch::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, with_e ? x.e : 0.0, with_err ? x.p_err : 0.0);
       });
-    popt.restitution = popt.restitution_distance = popt.jamming_slope = popt.weighted = true;
-    std::set<double> all_mus;  // auto modes: as much of the laws as the frictions of every row determine
-    for (const auto& x : all_e) all_mus.insert(x.mu);
-    popt.phi_c = law_mode(phi_c, "phi_c", all_mus.size());
-    fopt.mu_c = law_mode(mu_c, "mu_c", all_mus.size());
-    st = all_e;  // the report's states and errors: every row
-  }
-  ch::calibration cal;
+  };
+  if (joint) check(sel.all_e, sel.all_e_rows, true, true);
+  else check(sel.at_e, sel.at_e_rows, false, false);
+  if (!joint && (restitution || jamming_shift)) check(sel.all_e, sel.all_e_rows, true, jamming_shift && opt.have_p_err);
+  ch::pipeline_result res;
   {
     py::gil_scoped_release nogil;
-    cal = ch::calibrate(joint ? joint_samples : samples, start, popt, fopt);
+    res = ch::calibrate_selection(sel, opt);
   }
-  std::optional<ch::fit_report> rest;
-  ch::params fitted = cal.fitted;
-  if (restitution_distance && !restitution && !jamming_shift)
-    throw py::value_error("restitution_distance needs restitution or jamming_shift (as --restitution-distance)");
-  if (restitution || jamming_shift) {
-    ch::restitution_fit_options ropt;
-    ropt.jamming_slope = jamming_shift;
-    ropt.distance = restitution_distance;
-    ropt.weighted = jamming_shift && !p_err_.is_none();
-    std::vector<ch::sample> all;
-    for (const auto& x : all_e)
-      at_element(x.row, nu.size(), [&] {
-        all.push_back(ch::dem_sample(x.nu, x.mu, x.kstar, x.p, x.tau, rho_s, d, gdot, x.e, ropt.weighted ? x.p_err : 0.0));
-      });
-    py::gil_scoped_release nogil;
-    rest = ch::fit_restitution(all, cal.fitted, ropt);
-    fitted = rest->fitted;
-  }
+  const std::vector<ch::dem_state>& st = res.states;
+  const ch::params& fitted = res.fitted();
   std::vector<std::pair<double, double>> m0, m1, mr;
   py::dict r;
   r["model"] = "chialvo";
   r["samples"] = st.size();
   if (joint) r["joint"] = true;
-  r["pressure_fit"] = to_dict(cal.pressure);
-  r["friction_fit"] = to_dict(cal.friction);
-  if (rest) {
-    r["restitution_fit"] = to_dict(*rest);
-    r["restitution_samples"] = all_e.size();
-    r["errors_all_e_without_restitution"] = model_errors(all_e, cal.fitted, rho_s, d, gdot, mr);
-    r["errors_all_e_fitted"] = model_errors(all_e, fitted, rho_s, d, gdot, mr);
+  r["pressure_fit"] = to_dict(res.cal.pressure);
+  r["friction_fit"] = to_dict(res.cal.friction);
+  if (res.restitution) {
+    r["restitution_fit"] = to_dict(*res.restitution);
+    r["restitution_samples"] = res.all_e.size();
+    r["errors_all_e_without_restitution"] = model_errors(res.all_e, res.cal.fitted, rho_s, d, gdot, mr);
+    r["errors_all_e_fitted"] = model_errors(res.all_e, fitted, rho_s, d, gdot, mr);
   }
   r["params"] = to_dict(fitted);
-  r["errors_start"] = model_errors(st, start, rho_s, d, gdot, m0);
+  r["errors_start"] = model_errors(st, res.start, rho_s, d, gdot, m0);
   r["errors_fitted"] = model_errors(st, fitted, rho_s, d, gdot, m1);
   py::list states;
   for (std::size_t i = 0; i < st.size(); ++i)
