@@ -706,7 +706,8 @@ def check_trends(out, data):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("studies", nargs="*", default=[s for s in STUDIES if s not in ON_REQUEST],
-                    help="subset of: " + ", ".join(STUDIES) + " (heldout, mu_i and op_e only when named)")
+                    help="subset of: " + ", ".join(STUDIES) + " (heldout, mu_i, op_e, op_mu and op_edge only when named; "
+                         "run in the order given: the training studies before heldout)")
     ap.add_argument("--preset", choices=PRESETS, default="quick")
     ap.add_argument("--out", default=None, help="output folder (default validation/<preset>)")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
