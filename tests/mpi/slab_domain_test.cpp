@@ -992,6 +992,20 @@ TEST_CASE("slab domain: the Couette run's measurements and checkpoints over rank
   if (world_rank() == 0) std::remove(halfway.c_str());
 }
 
+TEST_CASE("slab domain: keep_whole turns slabs off the axis to keep, and keeps others") {
+  parallel::slab_domain z(MPI_COMM_WORLD, 2);
+  z.keep_whole(2);  // the Couette slice's z: slabs along z go to x
+  CHECK(z.axis() == 0);
+  CHECK(z.dims() == std::array<int, 3>{0, 1, 1});
+  parallel::slab_domain y(MPI_COMM_WORLD, 1);
+  y.keep_whole(2);  // slabs along y stay
+  CHECK(y.axis() == 1);
+  parallel::slab_domain x(MPI_COMM_WORLD, 0);
+  x.keep_whole(0);  // keeping x whole: slabs along y
+  CHECK(x.axis() == 1);
+  CHECK_THROWS_AS(x.keep_whole(3), domain_error);
+}
+
 TEST_CASE("slab domain: refuses what it does not support, with the reason") {
   mpi_sim s;
   s.domain = parallel::grid_domain(MPI_COMM_WORLD, {world_size() + 1, 1, 0});  // never divides the ranks

@@ -15,6 +15,14 @@ public:
   explicit slab_domain(MPI_Comm comm, int axis = 2) : grid_domain(comm, along(axis)), axis_(axis) {}
 
   int axis() const noexcept { return axis_; }
+  /// Leave `axis` uncut, as grid_domain::keep_whole does for a free entry (the Couette slice's z:
+  /// the ranks above the bed would own nothing): slabs along it are turned to x (to y if it is x),
+  /// where every rank then holds an equal share; slabs along another axis are kept. Before the
+  /// first rebuild.
+  void keep_whole(int axis) {
+    if (axis < 0 || axis > 2) throw domain_error("slab_domain keep_whole axis", axis, "0, 1 or 2");
+    if (axis_ == axis) *this = slab_domain(communicator(), axis == 0 ? 1 : 0);
+  }
 
 private:
   static std::array<int, 3> along(int axis) {

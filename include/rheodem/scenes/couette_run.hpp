@@ -265,17 +265,11 @@ private:
   couette_run_plan plan_;
 
   /// Over MPI ranks the bed is cut across x and y, not along z unless the grid given asks for it:
-  /// the ranks above the bed would own nothing. Slabs (slab_domain) along z, their default, are
-  /// turned to x, the periodic direction: every rank then holds an equal share of the bed and
-  /// meets both side walls. Slabs along x or y, as given, are kept.
+  /// the ranks above the bed would own nothing. The domain's keep_whole(2) does that (a grid
+  /// leaves a free z entry at 1; slabs along z, slab_domain's default, are turned to x, the
+  /// periodic direction, so that every rank holds an equal share of the bed and meets both walls).
   void lay_out() {
-    if constexpr (distributed) {
-      if constexpr (requires { sim.domain.axis(); }) {
-        if (sim.domain.axis() == 2) sim.domain = typename System::domain_type(sim.domain.communicator(), 0);
-      } else {
-        sim.domain.keep_whole(2);
-      }
-    }
+    if constexpr (distributed) sim.domain.keep_whole(2);
   }
 
   void count_steps() {
