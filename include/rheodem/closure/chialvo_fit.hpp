@@ -374,6 +374,57 @@ inline fit_report finish(const lazy::type<fit::lm_result, Lazy>& o, params fitte
   return rep;
 }
 
+/// The model's p̂ at a sample and the derivatives of ln p̂ by the model's quantities, which each
+/// fit chains to its own slots (fit_pressure to all, fit_restitution to the restitution terms).
+struct pressure_point {
+  double model = 0;                   ///< p̂
+  double d0 = 0, dinf = 0, dref = 0;  ///< ∂φ_c/∂(φ_c0, φ_c∞, ln μ_ref) of the law
+  // a_qs(μ_p) = a_qs (1 − E) + a_qs_0 E, E = exp(−μ_p/μ_ref) (E = 0 without the law):
+  // ∂ln p̂/∂(ln a_qs, a_qs_0, ln μ_ref) = Δφ^{α_qs}/p̂ · (a_qs (1 − E), E, (a_qs_0 − a_qs) E μ_p/μ_ref),
+  // finite even where a_qs(μ_p) = 0 (a_qs_0 = 0 at μ_p = 0)
+  double E = 0, q_over = 0;  ///< E and Δφ^{α_qs}/p̂
+  double w_int = 1, w_in = 0;  ///< ∂ln p̂/∂ln p̂_int, ∂ln p̂/∂ln p̂_I
+  double d_eqs = 0, d_eint = 0, d_ein = 0, d_phic = 0;  ///< by the three exponents and by φ_c
+  restitution_gradient dF;  ///< of ln F, below jamming (with_restitution_gradient)
+};
+
+/// false where the parameters leave the model's domain (φ_c outside (0, 1), p̂ not > 0).
+inline bool pressure_point_of(const sample& s, const params& p, bool with_restitution_gradient, pressure_point& o) {
+  o = pressure_point{};
+  double phi_c = phi_c_and_gradient(p, s.mu_p, o.d0, o.dinf, o.dref);
+  if (s.e != 0.0 && p.phi_c_restitution_slope != 0.0) phi_c = sample_jamming_fraction(s, p);  // + the e-shift
+  if (!(phi_c > 0.0 && phi_c < 1.0)) return false;
+  const double dphi = s.nu - phi_c, lg = std::log(s.gamma_hat);
+  const double pint = p.a_int * std::pow(s.gamma_hat, p.exp_int);
+  o.model = pint;
+  o.d_eint = lg;
+  o.E = p.a_qs_mu_ref > 0.0 ? std::exp(-s.mu_p / p.a_qs_mu_ref) : 0.0;
+  const double qf = quasi_static_factor(s.mu_p, p);
+  if (dphi > 0.0) {
+    const double pqs = qf * p.a_qs * std::pow(dphi, p.exp_qs);
+    o.model = pqs + pint;
+    o.q_over = std::pow(dphi, p.exp_qs) / o.model;
+    const double w_qs = pqs / o.model;
+    o.w_int = pint / o.model;
+    o.d_eqs = w_qs * std::log(dphi);
+    o.d_eint = o.w_int * lg;
+    o.d_phic = -w_qs * p.exp_qs / dphi;
+  } else if (dphi < 0.0) {
+    const double D = -dphi;
+    const double F = sample_restitution_factor(s, p, dphi);
+    const double pin = F * p.a_inertial * s.gamma_hat * s.gamma_hat * std::pow(D, -p.exp_inertial);
+    o.model = 1.0 / (1.0 / pin + 1.0 / pint);
+    o.w_in = o.model / pin;
+    o.w_int = o.model / pint;
+    o.d_eint = o.w_int * lg;
+    o.d_ein = -o.w_in * std::log(D);
+    // ∂ln p̂_I/∂D = −exp_I/D, D = φ_c − ν; ln F ∝ (D/D_0)^c: ∂ln F/∂D = c ln F/D (0 at F = 1)
+    o.d_phic = -o.w_in * p.exp_inertial / D + o.w_in * p.restitution_distance_exponent * std::log(F) / D;
+    if (with_restitution_gradient) o.dF = restitution_factor_gradient(s, p, dphi, F);
+  }
+  return o.model > 0.0;
+}
+
 /// The end of a fit on ln p̂ whose residuals are multiplied by w (all 1 unweighted): weighted, the
 /// model scatter and the weights from the samples' p_rel_err (fit::fit_model_scatter); then the
 /// report, with the unweighted residuals' errors.
@@ -447,63 +498,27 @@ inline fit_report fit_pressure(std::span<const sample> samples, const params& st
     if (!(p.a_qs_0 >= 0.0)) return false;
     for (Eigen::Index i = 0; i < n; ++i) {
       const sample& s = samples[static_cast<std::size_t>(i)];
-      double d0 = 0, dinf = 0, dref = 0;
-      double phi_c = fit_detail::phi_c_and_gradient(p, s.mu_p, d0, dinf, dref);
-      if (s.e != 0.0 && p.phi_c_restitution_slope != 0.0) phi_c = sample_jamming_fraction(s, p);  // + the e-shift
-      if (!(phi_c > 0.0 && phi_c < 1.0)) return false;
-      const double dphi = s.nu - phi_c, lg = std::log(s.gamma_hat);
-      const double pint = p.a_int * std::pow(s.gamma_hat, p.exp_int);
-      // ∂ln p̂ / ∂(each model quantity); ∂/∂φ_c is chained to the φ_c slots below
-      double w_qs = 0, w_int = 1, w_in = 0, d_eqs = 0, d_eint = lg, d_ein = 0, d_phic = 0, model = pint;
-      // a_qs(μ_p) = a_qs (1 − E) + a_qs_0 E, E = exp(−μ_p/μ_ref) (E = 0 without the law):
-      // ∂ln p̂/∂(ln a_qs, a_qs_0, ln μ_ref) = Δφ^{2/3}/p̂ · (a_qs (1 − E), E, (a_qs_0 − a_qs) E μ_p/μ_ref),
-      // finite even where a_qs(μ_p) = 0 (a_qs_0 = 0 at μ_p = 0)
-      const double E = p.a_qs_mu_ref > 0.0 ? std::exp(-s.mu_p / p.a_qs_mu_ref) : 0.0;
-      const double qf = quasi_static_factor(s.mu_p, p);
-      double q_over = 0;  // Δφ^{2/3}/p̂
-      restitution_gradient dF;  // of ln F, below jamming
-      if (dphi > 0.0) {
-        const double pqs = qf * p.a_qs * std::pow(dphi, p.exp_qs);
-        model = pqs + pint;
-        q_over = std::pow(dphi, p.exp_qs) / model;
-        w_qs = pqs / model;
-        w_int = pint / model;
-        d_eqs = w_qs * std::log(dphi);
-        d_eint = w_int * lg;
-        d_phic = -w_qs * p.exp_qs / dphi;
-      } else if (dphi < 0.0) {
-        const double D = -dphi;
-        const double F = sample_restitution_factor(s, p, dphi);
-        const double pin = F * p.a_inertial * s.gamma_hat * s.gamma_hat *
-                           std::pow(D, -p.exp_inertial);
-        model = 1.0 / (1.0 / pin + 1.0 / pint);
-        w_in = model / pin;
-        w_int = model / pint;
-        d_eint = w_int * lg;
-        d_ein = -w_in * std::log(D);
-        // ln F ∝ (D/D_0)^c: ∂ln F/∂D = c ln F/D (0 at e_ref or with c = 0)
-        d_phic = -w_in * p.exp_inertial / D + w_in * p.restitution_distance_exponent * std::log(F) / D;  // ∂ln p̂_I/∂D = −exp_I/D, D = φ_c − ν
-        if (opt.restitution) dF = restitution_factor_gradient(s, p, dphi, F);
-      }
-      r(i) = std::log(model) - std::log(s.p_hat);
+      fit_detail::pressure_point q;
+      if (!fit_detail::pressure_point_of(s, p, opt.restitution, q)) return false;
+      r(i) = std::log(q.model) - std::log(s.p_hat);
       for (std::size_t k = 0; k < slots.size(); ++k) {
         double v = 0;
         switch (slots[k]) {
-          case slot::a_qs: v = q_over * p.a_qs * (1.0 - E); break;
-          case slot::a_qs_0: v = q_over * E; break;
-          case slot::a_qs_ref: v = q_over * (p.a_qs_0 - p.a_qs) * E * (s.mu_p / p.a_qs_mu_ref); break;
-          case slot::a_int: v = w_int; break;
-          case slot::a_inertial: v = w_in; break;
-          case slot::exp_qs: v = d_eqs; break;
-          case slot::exp_int: v = d_eint; break;
-          case slot::exp_inertial: v = d_ein; break;
-          case slot::phi_c_single: v = d_phic; break;
-          case slot::phi_c_0: v = d_phic * d0; break;
-          case slot::phi_c_inf: v = d_phic * dinf; break;
-          case slot::phi_c_ref: v = d_phic * dref; break;
-          case slot::restitution_exponent: v = w_in * dF.beta; break;
-          case slot::restitution_distance_exponent: v = w_in * dF.c; break;
-          case slot::phi_c_restitution_slope: v = s.e != 0.0 ? d_phic * (s.e - p.e_ref) : 0.0; break;
+          case slot::a_qs: v = q.q_over * p.a_qs * (1.0 - q.E); break;
+          case slot::a_qs_0: v = q.q_over * q.E; break;
+          case slot::a_qs_ref: v = q.q_over * (p.a_qs_0 - p.a_qs) * q.E * (s.mu_p / p.a_qs_mu_ref); break;
+          case slot::a_int: v = q.w_int; break;
+          case slot::a_inertial: v = q.w_in; break;
+          case slot::exp_qs: v = q.d_eqs; break;
+          case slot::exp_int: v = q.d_eint; break;
+          case slot::exp_inertial: v = q.d_ein; break;
+          case slot::phi_c_single: v = q.d_phic; break;
+          case slot::phi_c_0: v = q.d_phic * q.d0; break;
+          case slot::phi_c_inf: v = q.d_phic * q.dinf; break;
+          case slot::phi_c_ref: v = q.d_phic * q.dref; break;
+          case slot::restitution_exponent: v = q.w_in * q.dF.beta; break;
+          case slot::restitution_distance_exponent: v = q.w_in * q.dF.c; break;
+          case slot::phi_c_restitution_slope: v = s.e != 0.0 ? q.d_phic * (s.e - p.e_ref) : 0.0; break;
           default: break;
         }
         J(i, static_cast<Eigen::Index>(k)) = v;
@@ -648,34 +663,18 @@ inline fit_report fit_restitution(std::span<const sample> samples, const params&
     fit_detail::set(p, slots, x);
     for (Eigen::Index i = 0; i < n; ++i) {
       const sample& s = samples[static_cast<std::size_t>(i)];
-      const double phi_c = sample_jamming_fraction(s, p);
-      const double dphi = s.nu - phi_c;
-      const double F = sample_restitution_factor(s, p, dphi);
-      const double qf = quasi_static_factor(s.mu_p, p);
-      const pressure_parts ph = pressure_hat(dphi, s.gamma_hat, p, F, qf);
-      if (!(ph.p_hat > 0.0)) return false;
-      r(i) = std::log(ph.p_hat) - std::log(s.p_hat);
-      // ∂ln p̂/∂ln F = w_in = p̂/p̂_I below jamming; ∂ln p̂/∂φ_c as in fit_pressure
-      double w_in = 0, d_phic = 0;
-      if (dphi < 0.0) {
-        const double pin = F * p.a_inertial * s.gamma_hat * s.gamma_hat * std::pow(-dphi, -p.exp_inertial);
-        w_in = ph.p_hat / pin;
-        // D = φ_c − ν enters p̂_I as D^{−exp_I} and ln F as (D/D_0)^c
-        d_phic = -w_in * p.exp_inertial / (-dphi) + w_in * p.restitution_distance_exponent * std::log(F) / (-dphi);
-      } else if (dphi > 0.0) {
-        d_phic = -(qf * p.a_qs * std::pow(dphi, p.exp_qs) / ph.p_hat) * p.exp_qs / dphi;
-      }
-      // the derivatives of ln F, below jamming only (F acts on the inertial asymptote); at e_ref
-      // (e = 0) they vanish unless the friction shift of e_eff is on
-      restitution_gradient dF;
-      if (dphi < 0.0) dF = restitution_factor_gradient(s, p, dphi, F);
+      // the same model and derivatives as fit_pressure's; ln F's only below jamming (F acts on the
+      // inertial asymptote), where at e_ref (e = 0) they vanish unless the friction shift is on
+      fit_detail::pressure_point q;
+      if (!fit_detail::pressure_point_of(s, p, true, q)) return false;
+      r(i) = std::log(q.model) - std::log(s.p_hat);
       for (Eigen::Index k = 0; k < m; ++k) {
         double v = 0;
         switch (slots[static_cast<std::size_t>(k)]) {
-          case slot::restitution_exponent: v = w_in * dF.beta; break;
-          case slot::restitution_mu_ref: v = w_in * dF.ln_mu_e; break;
-          case slot::restitution_distance_exponent: v = w_in * dF.c; break;
-          case slot::phi_c_restitution_slope: v = s.e != 0.0 ? d_phic * (s.e - p.e_ref) : 0.0; break;
+          case slot::restitution_exponent: v = q.w_in * q.dF.beta; break;
+          case slot::restitution_mu_ref: v = q.w_in * q.dF.ln_mu_e; break;
+          case slot::restitution_distance_exponent: v = q.w_in * q.dF.c; break;
+          case slot::phi_c_restitution_slope: v = s.e != 0.0 ? q.d_phic * (s.e - p.e_ref) : 0.0; break;
           default: break;
         }
         J(i, k) = v;
