@@ -75,7 +75,6 @@ void BM_pair_forces(benchmark::State& st) {
   auto s = prepared<shear_sys<Law>>(static_cast<int>(st.range(0)));
   contact::force_scratch scratch;
   for (auto _ : st) {
-    for (std::size_t i = 0; i < s.parts.size(); ++i) s.parts.force[i] = s.parts.torque[i] = {};
     const double mo = contact::pair_forces<false, true, false, Law>(s.parts, s.nlist, s.records, s.samples, s.contact, s.box, s.dt, {},
                                                                   s.parts.force.data(), s.parts.torque.data(), scratch);
     benchmark::DoNotOptimize(mo);
@@ -92,7 +91,6 @@ void BM_pair_forces_sampled(benchmark::State& st) {
   s.samples.assign(s.nlist.size(), {});
   contact::force_scratch scratch;
   for (auto _ : st) {
-    for (std::size_t i = 0; i < s.parts.size(); ++i) s.parts.force[i] = s.parts.torque[i] = {};
     const double mo = contact::pair_forces<true, true, false, Law>(s.parts, s.nlist, s.records, s.samples, s.contact, s.box, s.dt, {},
                                                                  s.parts.force.data(), s.parts.torque.data(), scratch);
     benchmark::DoNotOptimize(mo);
@@ -130,7 +128,6 @@ void BM_pair_forces_order(benchmark::State& st) {
   }
   contact::force_scratch scratch;
   for (auto _ : st) {
-    for (std::size_t i = 0; i < s.parts.size(); ++i) s.parts.force[i] = s.parts.torque[i] = {};
     const double mo = contact::pair_forces<false, true, false, frictional>(s.parts, s.nlist, s.records, s.samples, s.contact, s.box, s.dt, {},
                                                                          s.parts.force.data(), s.parts.torque.data(), scratch);
     benchmark::DoNotOptimize(mo);

@@ -250,7 +250,12 @@ public:
       domain.drop_ghosts(parts);
       if constexpr (n_walls > 0) wall_records.resize(parts.size());  // rows parallel to the owned particles
     }
-    for (std::size_t i = 0; i < parts.size(); ++i) box.wrap(parts.position[i], parts.velocity[i]);
+    {
+      const std::size_t n = parts.size();
+      // (wrap is const in the boundary contract; each thread wraps the particles it integrates)
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) box.wrap(parts.position[i], parts.velocity[i]);
+    }
     box.on_rebuild();
     // Distributed: particles that left this rank's sub-domain go to their new owners, each with
     // the records of its contacts (the table), then every rank appends the ghosts its pairs need.
@@ -267,7 +272,7 @@ public:
     if constexpr (Domain::distributed) domain.make_ghosts(parts, box, ghost_cutoff);
     nlist.build(parts, box, time);
     if constexpr (record::stores) table.scatter(parts, box, nlist, records);
-    samples.assign(nlist.size(), {});
+    clear_samples();
     if constexpr (n_walls > 0) {
       wall_records.resize(parts.size());
       wall_samples.resize(parts.size());
@@ -321,10 +326,6 @@ private:
     if constexpr (separate && ghost_step_rows) motion = {step_v_.data(), step_w_.data()};
     else if constexpr (separate) motion = {integrator.step_velocity(), integrator.step_omega()};
     const std::size_t n = parts.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      F[i] = {};
-      T[i] = {};
-    }
     double mo = contact::pair_forces<Sample, Commit, separate, Law>(parts, nlist, records, samples, contact, box, dt,
                                                                     motion, F, T, scratch_);
     if constexpr (n_walls > 0) {
@@ -341,6 +342,7 @@ private:
         }
     }
     if constexpr (Features::gravity || Features::external_damping) {
+#pragma omp parallel for schedule(static)  // (each thread's particles, as the integrator's passes split them)
       for (std::size_t i = 0; i < n; ++i) {
         if constexpr (Features::gravity) F[i] += parts.mass[i] * gravity.g;
         if constexpr (Features::external_damping) F[i] -= damping.b * parts.velocity[i];
@@ -382,6 +384,16 @@ public:
   }
 
 private:
+  /// Every listed pair's sample empty (a reader between a rebuild and the next sampling step sees
+  /// no contacts): tens of bytes per listed pair, so zeroed by all threads.
+  void clear_samples() {
+    const std::size_t m = nlist.size();
+    samples.resize(m);
+    contact::contact_sample* const out = samples.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < m; ++k) out[k] = {};
+  }
+
   [[gnu::cold]] void validate() const {  // (cold: once per initialize(), compiled for size)
     contact.validate("contact");  // a law's validate(who) need not default `who`
     for (const auto& w : walls) w.validate();

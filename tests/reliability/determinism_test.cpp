@@ -1,5 +1,6 @@
-// Determinism: the same seed gives bit-identical runs; 1 and 2 threads agree to round-off (the
-// force loop sums per-thread buffers in thread order, so only that final sum's rounding differs).
+// Determinism: the same seed gives bit-identical runs; 1, 2, 3 and 4 threads agree to round-off
+// (the force loop adds the reactions across its thread blocks after the loop, in thread order, so
+// only the order of those sums differs).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -17,12 +18,12 @@ using Sim = testing::sheared_sim<integrate::velocity_verlet>;
 /// An 8 d box (≈ 590 particles: enough for the force loop to use 2 threads, n/256 ≥ 2).
 /// The packing is built on one thread (its FIRE relaxation runs thousands of iterations, which
 /// amplify round-off into a different packing); the time stepping runs on `threads`.
-Sim run(int threads, int steps, std::uint64_t seed = 7) {
+Sim run(int threads, int steps, std::uint64_t seed = 7, double box = 8) {
   parallel::set_threads(1);
   Sim s;
   scenes::homogeneous_shear_params p;
   p.nu = 0.6;
-  p.box = 8;
+  p.box = box;
   p.kstar = 1e4;
   p.seed = seed;
   p.initial_temperature = 0.1;
@@ -86,4 +87,26 @@ TEST_CASE("1 vs 2 threads agree to round-off") {
   MESSAGE("1 vs 2 threads after 300 steps: max |dx| = " << dx << ", max |dv| = " << dv);
   CHECK(dx < 1e-9);
   CHECK(dv < 1e-7);
+}
+
+TEST_CASE("3 and 4 threads agree with 1 to round-off, and conserve momentum") {
+#if defined(_OPENMP)
+  // A 10 d box (≈ 1150 particles, n/256 ≥ 4): with more than two blocks a block receives the
+  // deferred reactions of several earlier ones, and passes its own to several later ones.
+  const Sim a = run(1, 300, 7, 10);
+  for (int threads : {3, 4}) {
+    const Sim b = run(threads, 300, 7, 10), c = run(threads, 300, 7, 10);
+    CHECK(testing::same_bits(b.parts.position, c.parts.position));
+    const double dx = max_difference(a, b, true), dv = max_difference(a, b, false);
+    MESSAGE(threads << " threads vs 1 after 300 steps: max |dx| = " << dx << ", max |dv| = " << dv);
+    CHECK(dx < 1e-9);  // the bounds of the 2-thread case above, for the same reason
+    CHECK(dv < 1e-7);
+    // Newton's third law across the blocks: the pair forces sum to zero to round-off
+    // (|Σ F| against the sum of |F|, relative 1e-12: a lost or doubled reaction is O(1)).
+    vec3 total{};
+    double scale = 0;
+    for (std::size_t i = 0; i < b.parts.size(); ++i) total += b.parts.force[i], scale += norm(b.parts.force[i]);
+    CHECK(norm(total) < 1e-12 * scale);
+  }
+#endif
 }

@@ -20,10 +20,11 @@
 // the instruction set is chosen in contact/detail/isa.hpp). The pair kinematics both use is
 // contact/detail/pair_kinematics.hpp, the wall loop contact/wall_loop.hpp. Both give the same bits.
 //
-// Threads: each thread accumulates over a static block of i, thread 0 into the output arrays,
-// the others into their own force/torque buffers, which are then added in thread order: a run is
-// bit-reproducible for a given thread count and differs between thread counts only by the
-// round-off of that final sum.
+// Threads: each thread takes a block of rows with about equal numbers of listed pairs and owns the
+// forces of the particles in its block; a reaction on another block's particle is deferred and
+// added by that block's thread after the loop (detail/reaction_sink.hpp). A run is
+// bit-reproducible for a given thread count and differs between thread counts only by the order
+// of those sums.
 #pragma once
 
 #include <algorithm>
@@ -38,6 +39,7 @@
 #include "rheodem/contact/detail/batched_pairs.hpp"
 #include "rheodem/contact/detail/isa.hpp"
 #include "rheodem/contact/detail/pair_kinematics.hpp"
+#include "rheodem/contact/detail/reaction_sink.hpp"
 #include "rheodem/contact/lanes.hpp"
 #include "rheodem/contact/law.hpp"
 #include "rheodem/core/parallel.hpp"
@@ -47,21 +49,57 @@
 
 namespace rheodem::contact {
 
-/// Per-thread scratch reused between steps (no allocation per step once sized). Thread 0 adds
-/// into the output arrays directly; threads 1.. each have a buffer, which the thread zeroes
-/// itself at the start of the parallel region (not the master, serially, for all of them).
+/// Per-thread scratch reused between steps: each thread's block of rows and its room for deferred
+/// reactions (detail/reaction_sink.hpp). Both follow from the neighbour list alone, so they are
+/// laid out again only when the list (its build count), the particle count or the thread count
+/// changes: once per rebuild. The room only grows, so steps between rebuilds do not allocate.
 struct force_scratch {
-  std::vector<std::vector<vec3>> force, torque;
+  std::vector<std::size_t> block;  // thread t owns rows and particles [block[t], block[t + 1])
+  std::vector<std::vector<loop_detail::deferred_reaction>> later;
+  std::vector<std::size_t> deferred;  // how many of later[t] the last evaluation filled
   std::vector<double> max_overlap;
-  void size_for(int threads, std::size_t n) {
-    force.resize(threads);
-    torque.resize(threads);
+  bool recount = false;  // the blocks changed: each thread sizes its room in the loop
+
+  /// Blocks of about equal numbers of listed pairs (the work), the last one ending at n (the
+  /// ghost rows of a distributed run, which hold no pairs, fall to it).
+  void size_for(int threads, const neighbor::verlet_list& nl, std::size_t n) {
+    recount = false;
+    // (the arrays' addresses too: a list whose arrays were replaced, as a checkpoint restore does,
+    // is another list even with the same build count)
+    const key now{&nl, nl.offsets.data(), nl.partner.data(), nl.builds, nl.partner.size(), n, threads};
+    if (now == key_) return;
+    key_ = now;
+    recount = true;
+    later.resize(threads);
+    deferred.assign(threads, 0);
     max_overlap.assign(threads, 0.0);
+    block.assign(threads + 1, 0);
+    const std::size_t rows = std::min(n, nl.offsets.empty() ? std::size_t{0} : nl.offsets.size() - 1);
+    const std::uint64_t total = rows ? nl.offsets[rows] : 0;
     for (int t = 1; t < threads; ++t) {
-      force[t].resize(n);
-      torque[t].resize(n);
+      const std::uint64_t target = total * static_cast<std::uint64_t>(t) / static_cast<std::uint64_t>(threads);
+      block[t] = static_cast<std::size_t>(
+          std::lower_bound(nl.offsets.begin(), nl.offsets.begin() + static_cast<std::ptrdiff_t>(rows) + 1, target) -
+          nl.offsets.begin());
+      block[t] = std::max(block[t], block[t - 1]);
     }
+    block[threads] = n;
   }
+  /// Thread t's room: one slot per listed pair of its block with a partner beyond the block.
+  void size_room(int t, const neighbor::verlet_list& nl) {
+    const std::size_t b = block[t], e = block[t + 1];
+    std::size_t cross = 0;
+    for (std::uint32_t k = nl.offsets[b]; k < nl.offsets[e]; ++k) cross += nl.partner[k] >= e;
+    if (later[t].size() < cross) later[t].resize(cross);
+  }
+
+private:
+  struct key {
+    const void *list = nullptr, *offsets = nullptr, *partner = nullptr;
+    std::size_t builds = 0, pairs = 0, n = 0;
+    int threads = 0;
+    bool operator==(const key&) const = default;
+  } key_;
 };
 
 /// The same law with its lanes form hidden: the force loop then takes its scalar path. The
@@ -101,7 +139,7 @@ double pair_forces_run(const Commit commit, particles& p, const neighbor::verlet
   [[maybe_unused]] const vec3* const ws = step.omega;
   const std::size_t n = p.size();
   const int nt = std::min<int>(parallel::max_threads(), static_cast<int>(std::max<std::size_t>(n / 256, 1)));
-  if (nt > 1) scratch.size_for(nt, n);
+  if (nt > 1) scratch.size_for(nt, nl, n);
   double max_ov = 0;
 
   const auto shift = loop_detail::image_shifts(box);
@@ -116,7 +154,9 @@ double pair_forces_run(const Commit commit, particles& p, const neighbor::verlet
   const auto flow = box.streaming();
 
   // (a generic lambda: compiled only where the scalar path is taken)
-  auto body = [&](auto i_begin, std::size_t i_end, vec3* F, vec3* T) {
+  auto body = [&](auto i_begin, std::size_t i_end, reaction_sink& out) {
+    vec3* const F = out.F;
+    [[maybe_unused]] vec3* const T = out.T;
     double mo = 0;
     for (std::size_t i = i_begin; i < i_end; ++i) {
       const vec3 xi = x[i], vi = v[i];
@@ -174,13 +214,12 @@ double pair_forces_run(const Commit commit, particles& p, const neighbor::verlet
           }
         const vec3 f = fp.fn + fp.ft;
         fi += f;
-        F[j] -= f;
         [[maybe_unused]] vec3 tqi{}, tqj{};
         if constexpr (tangential) {
           tqi = fp.total_torque_i(g.n, extra), tqj = fp.total_torque_j(g.n, extra);
           ti += tqi;
-          T[j] += tqj;
         }
+        out.react<tangential>(j, f, tqj);
         if (smp_out) smp_out[k] = {r, fp.fn, fp.ft, tqi, tqj};
         mo = std::max(mo, g.delta / rsum);
       }
@@ -196,52 +235,60 @@ double pair_forces_run(const Commit commit, particles& p, const neighbor::verlet
   // batched loop's bits without FMA (and round-off-close ones with it), so each user TU compiles
   // the batched loop once (about a second each, docs/performance.md): at its native width, or in
   // a baseline x86-64 build for AVX2 only, the scalar body standing in on a CPU without AVX2.
-  auto run = [&](std::size_t b, std::size_t e, vec3* F, vec3* T) {
+  auto run = [&](std::size_t b, std::size_t e, reaction_sink& out) {
 #if RHEODEM_HAS_LANES
     if constexpr (law_detail::vectorizable<Law>())
       if (commit) {
 #if RHEODEM_LANES_DISPATCH
         if (kernel == lanes_kernel::avx2)
           return batched_pairs_avx2<true, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
-                                                             shift.data(), b, e, F, T);
+                                                             shift.data(), b, e, out);
 #else
         return batched_pairs_native<true, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
-                                                             shift.data(), b, e, F, T);
+                                                             shift.data(), b, e, out);
 #endif
       }
 #endif
-    return body(std::size_t{b}, e, F, T);
+    return body(std::size_t{b}, e, out);
   };
+  // Each thread zeroes its own block's forces: a serial zeroing would leave every cache line of the
+  // other blocks to be fetched back from the master's core (measured: 1.43× instead of ≈ 1.7× on
+  // two threads).
   if (nt == 1) {
-    max_ov = run(0, n, force_out, torque_out);
+    std::fill_n(force_out, n, vec3{});
+    std::fill_n(torque_out, n, vec3{});
+    reaction_sink out{force_out, torque_out, n, nullptr};
+    max_ov = run(0, n, out);
   } else {
 #pragma omp parallel num_threads(nt)
     {
       const int t = parallel::thread_id();
-      const std::size_t b = n * t / nt, e = n * (t + 1) / nt;
-      vec3* F = force_out;
-      vec3* T = torque_out;
-      if (t > 0) {
-        F = scratch.force[t].data(), T = scratch.torque[t].data();
-        std::fill_n(F, n, vec3{});
-        std::fill_n(T, n, vec3{});
+      const std::size_t b = scratch.block[t], e = scratch.block[t + 1];
+      if (scratch.recount) scratch.size_room(t, nl);
+      std::fill(force_out + b, force_out + e, vec3{});
+      std::fill(torque_out + b, torque_out + e, vec3{});
+      reaction_sink out{force_out, torque_out, e, scratch.later[t].data()};
+      scratch.max_overlap[t] = run(b, e, out);
+      scratch.deferred[t] = out.deferred;
+#pragma omp barrier
+      // The reactions the earlier blocks left on this block's particles, in thread order.
+      for (int s = 0; s < t; ++s) {
+        const deferred_reaction* const r = scratch.later[s].data();
+        for (std::size_t q = 0; q < scratch.deferred[s]; ++q)
+          if (r[q].j >= b && r[q].j < e) {
+            force_out[r[q].j] += r[q].force;
+            if constexpr (tangential) torque_out[r[q].j] += r[q].torque;
+          }
       }
-      scratch.max_overlap[t] = run(b, e, F, T);
     }
-    // Thread order, so a run is bit-reproducible for a given thread count.
-#pragma omp parallel for schedule(static) num_threads(nt)
-    for (std::size_t i = 0; i < n; ++i)
-      for (int t = 1; t < nt; ++t) {
-        force_out[i] += scratch.force[t][i];
-        torque_out[i] += scratch.torque[t][i];
-      }
     for (int t = 0; t < nt; ++t) max_ov = std::max(max_ov, scratch.max_overlap[t]);
   }
   return max_ov;
 }
 }  // namespace loop_detail
 
-/// Particle–particle forces, added to force_out / torque_out (arrays of p.size()). Sample: each
+/// Particle–particle forces, written to force_out / torque_out (arrays of p.size(); they are
+/// overwritten, each thread zeroing the block it owns). Sample: each
 /// listed pair's contact_sample is written too (zero for a pair not touching). Commit: a time
 /// step's evaluation, or evaluate-only (see the header comment). SeparateStep: the history
 /// advances with step.velocity/omega (the drift velocities) rather than p.velocity/omega.

@@ -14,6 +14,7 @@
 #include "rheodem/contact/contact_sample.hpp"
 #include "rheodem/contact/detail/isa.hpp"
 #include "rheodem/contact/detail/pair_kinematics.hpp"
+#include "rheodem/contact/detail/reaction_sink.hpp"
 #include "rheodem/contact/lanes.hpp"
 #include "rheodem/contact/law.hpp"
 #include "rheodem/core/particles.hpp"
@@ -54,7 +55,7 @@ RHEODEM_LANES_INLINE void scatter_history(const typename Law::template history<l
 ///    touching pairs into the chunk buffer; resets the record of a contact that has just ended;
 ///  B (lanes): geometry and law for W touching pairs at a time (gathers from the particle arrays
 ///    and the records; the history, flags and ages written back);
-///  C (scalar, touching pairs): Newton's third law into F and T, samples.
+///  C (scalar, touching pairs): Newton's third law into the thread's sink (F and T, or deferred), samples.
 /// Forces reach F in the order of the scalar body (F[i] summed over its pairs first, then added),
 /// so both paths give the same bits unless a particle's list overflows a chunk, or FMA
 /// contraction differs between the two.
@@ -67,7 +68,7 @@ template <int W, bool Commit, bool SeparateStep, class Law, class Boundary, clas
 RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
                                           std::vector<contact_sample>* samples, const typename Law::params& prm,
                                           const Boundary& box, double dt, step_motion step, const vec3* shift,
-                                          std::size_t i_begin, std::size_t i_end, vec3* F, vec3* T) {
+                                          std::size_t i_begin, std::size_t i_end, reaction_sink& out) {
   constexpr bool keep_records = Record::stores;
   constexpr bool write_records = keep_records && Commit;
   constexpr bool tangential = Law::has_tangential;
@@ -225,7 +226,10 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
       }
       ov_max = max(ov_max, g.delta / rsum);
     }
-    // Pass C, in the scalar body's order: F[i] takes the sum over its pairs, F[j] each pair.
+    // Pass C, in the scalar body's order: F[i] takes the sum over its pairs, F[j] each pair (in
+    // place, or deferred where j is another thread's: detail/reaction_sink.hpp).
+    vec3* const F = out.F;
+    vec3* const T = out.T;
     std::uint32_t cur = c.i[0];
     vec3 fi{}, ti{};
     for (int q = 0; q < pos; ++q) {
@@ -237,11 +241,8 @@ RHEODEM_LANES_INLINE double batched_pairs(particles& p, const neighbor::verlet_l
       }
       const vec3 f{c.fx[q], c.fy[q], c.fz[q]};
       fi += f;
-      F[j] -= f;
-      if constexpr (tangential) {
-        ti += vec3{c.tix[q], c.tiy[q], c.tiz[q]};
-        T[j] += vec3{c.tjx[q], c.tjy[q], c.tjz[q]};
-      }
+      if constexpr (tangential) ti += vec3{c.tix[q], c.tiy[q], c.tiz[q]};
+      out.react<tangential>(j, f, tangential ? vec3{c.tjx[q], c.tjy[q], c.tjz[q]} : vec3{});
       if (sample) {
         auto& smp = smp_out[c.k[q]];
         smp.r = {c.rx[q], c.ry[q], c.rz[q]};
@@ -302,9 +303,9 @@ template <bool Commit, bool SeparateStep, class Law, class Boundary, class Recor
 double batched_pairs_native(particles& p, const neighbor::verlet_list& nl, std::vector<Record>& records,
                             std::vector<contact_sample>* samples, const typename Law::params& prm,
                             const Boundary& box, double dt, step_motion step, const vec3* shift,
-                            std::size_t i_begin, std::size_t i_end, vec3* F, vec3* T) {
+                            std::size_t i_begin, std::size_t i_end, reaction_sink& out) {
   return batched_pairs<lanes::width, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step,
-                                                                        shift, i_begin, i_end, F, T);
+                                                                        shift, i_begin, i_end, out);
 }
 #if RHEODEM_LANES_DISPATCH
 template <bool Commit, bool SeparateStep, class Law, class Boundary, class Record>
@@ -312,9 +313,9 @@ template <bool Commit, bool SeparateStep, class Law, class Boundary, class Recor
                                                   std::vector<Record>& records, std::vector<contact_sample>* samples,
                                                   const typename Law::params& prm, const Boundary& box, double dt,
                                                   step_motion step, const vec3* shift, std::size_t i_begin,
-                                                  std::size_t i_end, vec3* F, vec3* T) {
+                                                  std::size_t i_end, reaction_sink& out) {
   return batched_pairs<4, Commit, SeparateStep, Law>(p, nl, records, samples, prm, box, dt, step, shift,
-                                                             i_begin, i_end, F, T);
+                                                             i_begin, i_end, out);
 }
 #endif
 #endif
