@@ -124,8 +124,12 @@ public:
     {
       const int t = parallel::thread_id(), T = parallel::num_threads();
       const std::size_t i_begin = n_rows * t / T, i_end = n_rows * (t + 1) / T;
-      auto& P = thread_partner_[t];
-      auto& I = thread_image_[t];
+      // The buffers move to the thread's own stack for the loop (their capacity with them): the
+      // vector objects of neighbouring threads share a cache line, and a push_back on one would
+      // pull that line from the other core every time (measured: 1.14× instead of ≈ 1.9× on two
+      // threads).
+      std::vector<std::uint32_t> P = std::move(thread_partner_[t]);
+      std::vector<pair_image> I = std::move(thread_image_[t]);
       P.clear();
       I.clear();
       for (std::size_t i = i_begin; i < i_end; ++i) {
@@ -140,6 +144,8 @@ public:
         sort_range(P.data() + first, I.data() + first, P.size() - first);
         offsets[i + 1] = static_cast<std::uint32_t>(P.size() - first);
       }
+      thread_partner_[t] = std::move(P);
+      thread_image_[t] = std::move(I);
     }
     if (std::find(far_image.begin(), far_image.end(), 1) != far_image.end())
       throw configuration_error("neighbour build: a listed pair is more than 2 box lengths apart "
