@@ -18,7 +18,7 @@ using Sim = testing::sheared_sim<integrate::velocity_verlet>;
 /// An 8 d box (≈ 590 particles: enough for the force loop to use 2 threads, n/256 ≥ 2).
 /// The packing is built on one thread (its FIRE relaxation runs thousands of iterations, which
 /// amplify round-off into a different packing); the time stepping runs on `threads`.
-Sim run(int threads, int steps, std::uint64_t seed = 7, double box = 8) {
+Sim prepared(std::uint64_t seed = 7, double box = 8) {
   parallel::set_threads(1);
   Sim s;
   scenes::homogeneous_shear_params p;
@@ -28,6 +28,10 @@ Sim run(int threads, int steps, std::uint64_t seed = 7, double box = 8) {
   p.seed = seed;
   p.initial_temperature = 0.1;
   scenes::setup_homogeneous_shear(s, p);
+  return s;
+}
+Sim run(int threads, int steps, std::uint64_t seed = 7, double box = 8) {
+  Sim s = prepared(seed, box);
   parallel::set_threads(threads);
   for (int k = 0; k < steps; ++k) s.advance();
   parallel::set_threads(1);
@@ -108,5 +112,31 @@ TEST_CASE("3 and 4 threads agree with 1 to round-off, and conserve momentum") {
     for (std::size_t i = 0; i < b.parts.size(); ++i) total += b.parts.force[i], scale += norm(b.parts.force[i]);
     CHECK(norm(total) < 1e-12 * scale);
   }
+#endif
+}
+
+TEST_CASE("a smaller team than the force loop asks for gives the same bits") {
+#if defined(_OPENMP)
+  // Stepped from inside a parallel region (nesting off: every inner region gets one thread), the
+  // force loop still splits the rows into the blocks of two threads, and its one thread takes
+  // both blocks: the same sums in the same order as two threads.
+  const Sim two = run(2, 100);
+  Sim s = prepared();
+  parallel::set_threads(2);
+  omp_set_max_active_levels(1);
+  int inner_team = 0;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    {
+#pragma omp parallel
+      inner_team = omp_get_num_threads();
+      for (int k = 0; k < 100; ++k) s.advance();
+    }
+  }
+  parallel::set_threads(1);
+  REQUIRE(inner_team == 1);
+  CHECK(testing::same_bits(two.parts.position, s.parts.position));
+  CHECK(testing::same_bits(two.parts.velocity, s.parts.velocity));
 #endif
 }

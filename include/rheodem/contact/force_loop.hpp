@@ -260,25 +260,32 @@ double pair_forces_run(const Commit commit, particles& p, const neighbor::verlet
     reaction_sink out{force_out, torque_out, n, nullptr};
     max_ov = run(0, n, out);
   } else {
+    // One block per thread; a team smaller than asked for (a call from inside a parallel region,
+    // OMP_DYNAMIC) takes several blocks per thread, with the same results.
 #pragma omp parallel num_threads(nt)
     {
-      const int t = parallel::thread_id();
-      const std::size_t b = scratch.block[t], e = scratch.block[t + 1];
-      if (scratch.recount) scratch.size_room(t, nl);
-      std::fill(force_out + b, force_out + e, vec3{});
-      std::fill(torque_out + b, torque_out + e, vec3{});
-      reaction_sink out{force_out, torque_out, e, scratch.later[t].data()};
-      scratch.max_overlap[t] = run(b, e, out);
-      scratch.deferred[t] = out.deferred;
+      const int got = parallel::num_threads();
+      for (int t = parallel::thread_id(); t < nt; t += got) {
+        const std::size_t b = scratch.block[t], e = scratch.block[t + 1];
+        if (scratch.recount) scratch.size_room(t, nl);
+        std::fill(force_out + b, force_out + e, vec3{});
+        std::fill(torque_out + b, torque_out + e, vec3{});
+        reaction_sink out{force_out, torque_out, e, scratch.later[t].data()};
+        scratch.max_overlap[t] = run(b, e, out);
+        scratch.deferred[t] = out.deferred;
+      }
 #pragma omp barrier
-      // The reactions the earlier blocks left on this block's particles, in thread order.
-      for (int s = 0; s < t; ++s) {
-        const deferred_reaction* const r = scratch.later[s].data();
-        for (std::size_t q = 0; q < scratch.deferred[s]; ++q)
-          if (r[q].j >= b && r[q].j < e) {
-            force_out[r[q].j] += r[q].force;
-            if constexpr (tangential) torque_out[r[q].j] += r[q].torque;
-          }
+      // The reactions the earlier blocks left on this block's particles, in block order.
+      for (int t = parallel::thread_id(); t < nt; t += got) {
+        const std::size_t b = scratch.block[t], e = scratch.block[t + 1];
+        for (int s = 0; s < t; ++s) {
+          const deferred_reaction* const r = scratch.later[s].data();
+          for (std::size_t q = 0; q < scratch.deferred[s]; ++q)
+            if (r[q].j >= b && r[q].j < e) {
+              force_out[r[q].j] += r[q].force;
+              if constexpr (tangential) torque_out[r[q].j] += r[q].torque;
+            }
+        }
       }
     }
     for (int t = 0; t < nt; ++t) max_ov = std::max(max_ov, scratch.max_overlap[t]);
