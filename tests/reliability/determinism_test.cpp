@@ -16,8 +16,8 @@ namespace {
 using Sim = testing::sheared_sim<integrate::velocity_verlet>;
 
 /// An 8 d box (≈ 590 particles: enough for the force loop to use 2 threads, n/256 ≥ 2).
-/// The packing is built on one thread (its FIRE relaxation runs thousands of iterations, which
-/// amplify round-off into a different packing); the time stepping runs on `threads`.
+/// The packing is built on one thread (the same bits as on any other count: core/packing_test);
+/// the time stepping runs on `threads`.
 Sim prepared(std::uint64_t seed = 7, double box = 8) {
   parallel::set_threads(1);
   Sim s;
