@@ -395,13 +395,15 @@ inline bool pressure_point_of(const sample& s, const params& p, bool with_restit
   if (s.e != 0.0 && p.phi_c_restitution_slope != 0.0) phi_c = sample_jamming_fraction(s, p);  // + the e-shift
   if (!(phi_c > 0.0 && phi_c < 1.0)) return false;
   const double dphi = s.nu - phi_c, lg = std::log(s.gamma_hat);
-  const double pint = p.a_int * std::pow(s.gamma_hat, p.exp_int);
-  o.model = pint;
-  o.d_eint = lg;
   o.E = p.a_qs_mu_ref > 0.0 ? std::exp(-s.mu_p / p.a_qs_mu_ref) : 0.0;
   const double qf = quasi_static_factor(s.mu_p, p);
+  const double F = dphi < 0.0 ? sample_restitution_factor(s, p, dphi) : 1.0;
+  const pressure_asymptotes a = pressure_asymptotes_of(dphi, s.gamma_hat, p, F, qf);
+  const double pint = a.p_int;
+  o.model = pint;
+  o.d_eint = lg;
   if (dphi > 0.0) {
-    const double pqs = qf * p.a_qs * std::pow(dphi, p.exp_qs);
+    const double pqs = a.p_qs;
     o.model = pqs + pint;
     o.q_over = std::pow(dphi, p.exp_qs) / o.model;
     const double w_qs = pqs / o.model;
@@ -411,8 +413,7 @@ inline bool pressure_point_of(const sample& s, const params& p, bool with_restit
     o.d_phic = -w_qs * p.exp_qs / dphi;
   } else if (dphi < 0.0) {
     const double D = -dphi;
-    const double F = sample_restitution_factor(s, p, dphi);
-    const double pin = F * p.a_inertial * s.gamma_hat * s.gamma_hat * std::pow(D, -p.exp_inertial);
+    const double pin = a.p_in;
     o.model = 1.0 / (1.0 / pin + 1.0 / pint);
     o.w_in = o.model / pin;
     o.w_int = o.model / pint;

@@ -201,6 +201,21 @@ struct pressure_parts {
   regime dominant;    ///< asymptote that carries most of p̂
 };
 
+/// The asymptotes of p̂ at (Δφ, γ̂), unchecked: the intermediate one always, the quasi-static one
+/// above jamming (Δφ ≥ 0), the inertial one below (each 0 where it does not apply). One
+/// definition for pressure_hat and for the fits' model and derivatives (chialvo_fit.hpp).
+struct pressure_asymptotes {
+  double p_int = 0, p_qs = 0, p_in = 0;
+};
+inline pressure_asymptotes pressure_asymptotes_of(double delta_phi, double gamma_hat, const params& p,
+                                                  double inertial_factor, double qs_factor) {
+  pressure_asymptotes a;
+  a.p_int = p.a_int * std::pow(gamma_hat, p.exp_int);
+  if (delta_phi >= 0.0) a.p_qs = qs_factor * p.a_qs * std::pow(delta_phi, p.exp_qs);
+  else a.p_in = inertial_factor * p.a_inertial * gamma_hat * gamma_hat * std::pow(-delta_phi, -p.exp_inertial);
+  return a;
+}
+
 /// Blended dimensionless pressure p̂(Δφ, γ̂); inertial_factor scales the inertial asymptote
 /// (restitution_factor), qs_factor the quasi-static one (quasi_static_factor).
 inline pressure_parts pressure_hat(double delta_phi, double gamma_hat, const params& p = {},
@@ -210,14 +225,10 @@ inline pressure_parts pressure_hat(double delta_phi, double gamma_hat, const par
   rheodem::detail::require_positive("a_qs", p.a_qs);
   rheodem::detail::require_positive("a_int", p.a_int);
   rheodem::detail::require_positive("a_inertial", p.a_inertial);
-  const double p_int = p.a_int * std::pow(gamma_hat, p.exp_int);
-  if (delta_phi >= 0.0) {
-    const double p_qs = qs_factor * p.a_qs * std::pow(delta_phi, p.exp_qs);
-    return {p_qs + p_int, p_qs >= p_int ? regime::quasi_static : regime::intermediate};
-  }
-  const double p_in = inertial_factor * p.a_inertial * gamma_hat * gamma_hat * std::pow(-delta_phi, -p.exp_inertial);
-  if (p_in == 0.0 || p_int == 0.0) return {0.0, regime::inertial};
-  return {1.0 / (1.0 / p_in + 1.0 / p_int), p_in <= p_int ? regime::inertial : regime::intermediate};
+  const pressure_asymptotes a = pressure_asymptotes_of(delta_phi, gamma_hat, p, inertial_factor, qs_factor);
+  if (delta_phi >= 0.0) return {a.p_qs + a.p_int, a.p_qs >= a.p_int ? regime::quasi_static : regime::intermediate};
+  if (a.p_in == 0.0 || a.p_int == 0.0) return {0.0, regime::inertial};
+  return {1.0 / (1.0 / a.p_in + 1.0 / a.p_int), a.p_in <= a.p_int ? regime::inertial : regime::intermediate};
 }
 
 struct response {
