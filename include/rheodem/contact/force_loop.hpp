@@ -87,6 +87,7 @@ struct force_scratch {
   }
   /// Thread t's room: one slot per listed pair of its block with a partner beyond the block.
   void size_room(int t, const neighbor::verlet_list& nl) {
+    if (t + 1 == static_cast<int>(later.size())) return;  // the last block has no later one
     const std::size_t b = block[t], e = block[t + 1];
     std::size_t cross = 0;
     for (std::uint32_t k = nl.offsets[b]; k < nl.offsets[e]; ++k) cross += nl.partner[k] >= e;
