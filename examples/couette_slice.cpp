@@ -2,7 +2,7 @@
 //   couette_slice --nu0 NU --mu MU --mu-wall MW --e E --shear-rate G --vz VZ --box L --time T
 //                 --seed N [--warmup W] [--json] [--threads N] [--closed] [--kstar K]
 //                 [--lammps-data FILE] [--series-interval DT]
-//                 [--vtk FILE.vtk|FILE.vtp [--vtk-every STEPS]] [--contacts FILE.vtp]
+//                 [--vtk FILE.vtk|FILE.vtp|FILE.pvtp [--vtk-every STEPS]] [--contacts FILE.vtp]
 //                 [--rank-grid DXxDYxDZ]
 // Prints wall_shear_stress, wall_normal_stress, stress_ratio, bed_height (each with _err),
 // profiles {y, nu, vx, order_parameter}, series {t, wall_shear_stress, wall_normal_stress} (block
@@ -13,8 +13,9 @@
 // compressed) configuration before the walls start, for scripts/lammps_couette.sh.
 // --vtk FILE writes the final configuration (legacy VTK, or VTK XML PolyData when FILE ends in
 // .vtp); --vtk-every STEPS (with --vtk FILE.vtp) also writes FILE_<shear step / STEPS>.vtp every
-// STEPS shear steps from the start of the shear, and FILE.pvd; --contacts FILE.vtp writes the final
-// particle–particle contact network. Files never change the run (docs/output.md).
+// STEPS shear steps from the start of the shear, and FILE.pvd; FILE.pvtp gives the same as
+// parallel files, one piece per MPI rank written by that rank (io::write_pvtp); --contacts
+// FILE.vtp writes the final particle–particle contact network. Files never change the run (docs/output.md).
 //
 // The run itself is the library's scenes::couette_run (the Python module runs the same object);
 // this program parses the flags and adds its observers: progress, checkpoints and files.
@@ -25,7 +26,8 @@
 // their forces are summed over the ranks) and prints the same report, with "ranks": N, from rank
 // 0. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. Rank 0
 // writes the per-particle files (--vtk, --contacts, --lammps-data) from a copy of the whole system
-// gathered by particle id: the files one process writes for the same state.
+// gathered by particle id: the files one process writes for the same state (a .pvtp's pieces
+// are written by every rank).
 #include <array>
 #include <cstdint>
 #include <fstream>
@@ -66,7 +68,11 @@ void advance(Run& r, const scenes::couette_run_plan& plan, const std::string& ch
              std::uint64_t checkpoint_every, std::optional<io::vtp_series>& frames, std::uint64_t frame_every) {
   const std::uint64_t report_every = std::max<std::uint64_t>(1, r.shear_steps / 20);
   // (over ranks each frame is gathered on rank 0, which writes it: parallel/whole_system.hpp)
-  auto frame = [&](std::uint64_t k) { parallel::with_whole_system(r.sim, [&](const auto& s) { frames->write(s, k); }); };
+  // (a .vtp frame gathered on rank 0, which writes it; a .pvtp frame written by every rank)
+  auto frame = [&](std::uint64_t k) {
+    if (frames->parallel()) frames->write(r.sim, k);
+    else parallel::with_whole_system(r.sim, [&](const auto& s) { frames->write(s, k); });
+  };
   if (frames && r.shear_step < r.shear_steps && r.shear_step % frame_every == 0) frame(r.shear_step / frame_every);
   r.advance([&](const Run& s) {
     if (rank == 0 && s.shear_step % report_every == 0)
@@ -79,15 +85,17 @@ void advance(Run& r, const scenes::couette_run_plan& plan, const std::string& ch
 }
 
 /// The final particle and contact files (after the report: the run is over), from the whole
-/// system (over several ranks a copy gathered on rank 0, which writes them).
+/// system (over several ranks a copy gathered on rank 0, which writes them); a .pvtp is written
+/// by every rank, each its own particles.
 template <class Run>
 void write_outputs(Run& st, const outputs& out) {
-  if (out.vtk_file.empty() && out.contacts_file.empty()) return;
   const double t_star = st.sampler.t_star;
+  if (out.vtk_file.ends_with(".pvtp")) io::write_pvtp(out.vtk_file, st.sim, {t_star});  // every rank its own particles
+  if ((out.vtk_file.empty() || out.vtk_file.ends_with(".pvtp")) && out.contacts_file.empty()) return;
   parallel::with_whole_system(st.sim, [&](auto& sim) {
     if (out.vtk_file.ends_with(".vtp")) {
       io::write_vtp(out.vtk_file, sim, {t_star});
-    } else if (!out.vtk_file.empty()) {
+    } else if (!out.vtk_file.empty() && !out.vtk_file.ends_with(".pvtp")) {  // legacy VTK
       std::vector<std::uint32_t> count;
       std::vector<double> fraction;
       io::particle_contact_counts(sim, t_star, count, fraction);
@@ -156,7 +164,7 @@ int main(int argc, char** argv) {
                    "         [--seed N] [--kn K > 0] [--kstar K > 0] [--dt-fraction N >= 2] [--threads N >= 1] [--json]\n"
                    "         [--closed] [--lammps-data FILE] [--series-interval DT > 0]\n"
                    "         [--checkpoint FILE [--checkpoint-every STEPS]] [--resume FILE]\n"
-                   "         [--vtk FILE.vtk|FILE.vtp [--vtk-every STEPS >= 1]] [--contacts FILE.vtp]\n"
+                   "         [--vtk FILE.vtk|FILE.vtp|FILE.pvtp [--vtk-every STEPS >= 1]] [--contacts FILE.vtp]\n"
                    "         [--rank-grid DXxDYxDZ, MPI builds]\n"
                    "Walled Couette slice under gravity (thesis section 3.2, Fig. 3.2), gravity scaling d = m = g = 1.\n"
                    "  --nu0        initial solid fraction of the L x L x L fill (default 0.64)\n"
@@ -168,7 +176,9 @@ int main(int argc, char** argv) {
                    "               compressed frictionless to nu0 before the shear; time in units of 1/G if G = 1\n"
                    "  --lammps-data FILE  write the settled configuration (LAMMPS data file) before the walls start\n"
                    "  --vtk FILE   the final configuration for ParaView: legacy VTK, or VTK XML if FILE ends in .vtp\n"
+                   "               (.pvtp: parallel VTK XML, one piece FILE_<rank>.vtp per MPI rank, written by each rank)\n"
                    "  --vtk-every STEPS  with --vtk FILE.vtp: also FILE_000000.vtp, ... every STEPS shear steps, and FILE.pvd\n"
+                   "               (with FILE.pvtp: FILE_000000.pvtp, ...)\n"
                    "  --contacts FILE.vtp  the final contact network (one line per contact; docs/output.md)\n"
                    "  --shear-rate nominal G; the y = 0 wall moves at v_x = G L (0.14, Fig. 3.6c)\n"
                    "  --vz         z-speed of both y-walls; 0 = batch mode (0; the thesis' 0.1 mm/s is 0.0032)\n"
@@ -223,10 +233,11 @@ int main(int argc, char** argv) {
   if (checkpoint_every > 0 && checkpoint_file.empty()) args.fail("--checkpoint-every needs --checkpoint FILE");
   outputs out;
   out.vtk_file = args.get_string("--vtk", "");
-  if (args.has("--vtk") && (out.vtk_file.empty() || out.vtk_file == ".vtp"))
+  if (args.has("--vtk") && (out.vtk_file.empty() || out.vtk_file == ".vtp" || out.vtk_file == ".pvtp"))
     args.fail("--vtk = '" + out.vtk_file + "': needs a file name");
   out.vtk_every = static_cast<std::uint64_t>(args.get_int("--vtk-every", 0, 1, 1LL << 40));
-  if (out.vtk_every > 0 && !out.vtk_file.ends_with(".vtp")) args.fail("--vtk-every needs --vtk FILE.vtp");
+  if (out.vtk_every > 0 && !out.vtk_file.ends_with(".vtp") && !out.vtk_file.ends_with(".pvtp"))
+    args.fail("--vtk-every needs --vtk FILE.vtp or FILE.pvtp");
   out.contacts_file = args.get_string("--contacts", "");
   if (args.has("--contacts") && (out.contacts_file.size() <= 4 || !out.contacts_file.ends_with(".vtp")))
     args.fail("--contacts = '" + out.contacts_file + "': must be a FILE.vtp");

@@ -4,7 +4,7 @@
 //   homogeneous_shear --nu NU --mu MU --e E --kstar K --box L --strain S --warmup W --seed N
 //       [--contact linear|hertz] [--integrator NAME] [--threads N] [--dt-fraction N]
 //       [--sample-every N] [--slabs N] [--profile FILE] [--series FILE] [--vtk FILE] [--dump FILE] [--json]
-//       [--vtk-every STEPS] [--contacts FILE.vtp]
+//       [--vtk-every STEPS] [--contacts FILE.vtp]   (--vtk FILE.vtk|FILE.vtp|FILE.pvtp)
 //       [--checkpoint FILE --checkpoint-every STEPS] [--resume FILE]
 //       [--pressure P [--pressure-relaxation T]] [--oscillate AMPLITUDE:FREQUENCY] [--rank-grid DXxDYxDZ]
 //
@@ -24,7 +24,8 @@
 // --vtk FILE writes the final configuration: legacy VTK, or VTK XML PolyData when FILE ends in
 // .vtp; --vtk-every STEPS (with --vtk FILE.vtp) also writes FILE_000000.vtp, FILE_000001.vtp, …
 // (the number is step / STEPS) every STEPS steps from the start, and the collection FILE.pvd;
-// --contacts FILE.vtp writes the final contact network. Writing files never changes the run
+// FILE.pvtp gives the same as parallel files (FILE.pvtp and one piece FILE_<rank>.vtp per MPI
+// rank, written by each rank: io::write_pvtp); --contacts FILE.vtp writes the final contact network. Writing files never changes the run
 // (the JSON is the same with and without them, wall-clock keys aside). docs/output.md.
 //
 // W strain units are run first (not averaged), then S strain units with a sample every N steps.
@@ -36,7 +37,8 @@
 // "ranks": N, from rank 0; one rank, with or without mpirun, gives the digits of the build without
 // MPI. A checkpoint is one file (rank 0 writes it) that resumes on any number of ranks. Rank 0
 // writes every file: the per-particle ones (--vtk, --dump, --contacts) from a copy of the whole
-// system gathered by particle id, the same files as one process writes for the same state.
+// system gathered by particle id, the same files as one process writes for the same state; only
+// the pieces of a .pvtp are written by every rank.
 //
 // Structure: all the run's state lives in shear_run<Law, Integrator> (simulation + sampler +
 // averages + the step counters of both phases), and main() is parse → set up → advance the
@@ -101,9 +103,11 @@ void advance(Run& r, const options& o, std::optional<io::vtp_series>& frames) {
   // periodic checkpoints (observers run after the step's samples have been taken)
   auto checkpoint = every(o.checkpoint_file.empty() ? 0 : o.checkpoint_every, [&](const sim_t&) { r.save(o.checkpoint_file); });
   // the .vtp series: state only (no samples), so the trajectory is the one without it
-  // (over ranks each frame is gathered on rank 0, which writes it: parallel/whole_system.hpp)
+  // (over ranks each .vtp frame is gathered on rank 0, which writes it: parallel/whole_system.hpp;
+  // a .pvtp frame is written by every rank, its own particles)
   auto frame = [&] {
-    parallel::with_whole_system(r.sim, [&](const auto& s) { frames->write(s, s.step / o.vtk_every); });
+    if (frames->parallel()) frames->write(r.sim, r.sim.step / o.vtk_every);
+    else parallel::with_whole_system(r.sim, [&](const auto& s) { frames->write(s, s.step / o.vtk_every); });
   };
   auto snapshots = every(frames ? o.vtk_every : 0, [&](const sim_t&) { frame(); });
   if (frames && r.sim.step < r.total_steps() && r.sim.step % o.vtk_every == 0) frame();  // the first frame
@@ -153,10 +157,11 @@ void write_files(Run& r, const options& o) {
     auto f = open(o.series_file);
     io::write_time_series_csv(f, r.averages);
   }
-  const bool legacy_vtk = !o.vtk_file.empty() && !o.vtk_file.ends_with(".vtp");
-  if (o.vtk_file.empty() && o.dump_file.empty() && o.contacts_file.empty()) return;
-  // Per-particle files: from the whole system (over several ranks a copy gathered on rank 0).
+  const bool legacy_vtk = !o.vtk_file.empty() && !o.vtk_file.ends_with(".vtp") && !o.vtk_file.ends_with(".pvtp");
   const double t_star = r.sampler.t_star();
+  if (o.vtk_file.ends_with(".pvtp")) io::write_pvtp(o.vtk_file, r.sim, {t_star});  // every rank its own particles
+  if ((o.vtk_file.empty() || o.vtk_file.ends_with(".pvtp")) && o.dump_file.empty() && o.contacts_file.empty()) return;
+  // Per-particle files: from the whole system (over several ranks a copy gathered on rank 0).
   parallel::with_whole_system(r.sim, [&](auto& s) {
     if (o.vtk_file.ends_with(".vtp")) io::write_vtp(o.vtk_file, s, {t_star});  // XML PolyData
     if (!o.contacts_file.empty()) io::write_contacts_vtp(o.contacts_file, s, {t_star, true});
@@ -188,7 +193,7 @@ int main(int argc, char** argv) {
                    "[--kstar K > 0, 1e5] [--box L >= 2.6, 14] [--strain S > 0, 5] [--warmup W >= 0, 2] [--seed N, 1] "
                    "[--contact linear|hertz] [--integrator velocity_verlet|leapfrog|gear|symplectic_euler] "
                    "[--threads N, 1] [--dt-fraction N in [2,1e7], 50] [--sample-every N >= 1, 10] [--slabs N, 1] "
-                   "[--profile FILE.csv] [--series FILE.csv] [--vtk FILE.vtk|FILE.vtp [--vtk-every STEPS >= 1]] "
+                   "[--profile FILE.csv] [--series FILE.csv] [--vtk FILE.vtk|FILE.vtp|FILE.pvtp [--vtk-every STEPS >= 1]] "
                    "[--contacts FILE.vtp] [--dump FILE.dump] [--json] "
                    "[--checkpoint FILE --checkpoint-every STEPS] [--resume FILE] "
                    "[--pressure P > 0 [--pressure-relaxation T > 0, 1]] [--oscillate AMPLITUDE:FREQUENCY] "
@@ -198,7 +203,8 @@ int main(int argc, char** argv) {
                    "thesis scene: 3100 particles, k* = 1e5, dt = t_c/50, at nu = 0.6, 7 strain units) take\n"
                    "about a minute on one core. --profile writes slab profiles along y, --series the sampled\n"
                    "time series, --vtk / --dump the final configuration (ParaView / LAMMPS; --vtk FILE.vtp: VTK XML,\n"
-                   "with --vtk-every STEPS also FILE_000000.vtp, ... every STEPS steps and FILE.pvd), --contacts\n"
+                   "with --vtk-every STEPS also FILE_000000.vtp, ... every STEPS steps and FILE.pvd; FILE.pvtp:\n"
+                   "the same as parallel files, one piece per MPI rank, written by each rank), --contacts\n"
                    "the final contact network (.vtp). Files never change the run (docs/output.md). --checkpoint\n"
                    "saves the whole run every STEPS steps and at the end; --resume FILE continues the run given\n"
                    "by the other flags from that checkpoint (resuming a run to S/2 with --strain S gives the\n"
@@ -234,12 +240,13 @@ int main(int argc, char** argv) {
   o.vtk_file = args.get_string("--vtk", "");
   o.dump_file = args.get_string("--dump", "");
   o.vtk_every = static_cast<std::uint64_t>(args.get_int("--vtk-every", 0, 1, 1ll << 40));
-  if (o.vtk_every > 0 && !o.vtk_file.ends_with(".vtp")) args.fail("--vtk-every needs --vtk FILE.vtp");
+  if (o.vtk_every > 0 && !o.vtk_file.ends_with(".vtp") && !o.vtk_file.ends_with(".pvtp"))
+    args.fail("--vtk-every needs --vtk FILE.vtp or FILE.pvtp");
   o.contacts_file = args.get_string("--contacts", "");
   if (args.has("--contacts") && (o.contacts_file.size() <= 4 || !o.contacts_file.ends_with(".vtp")))
     args.fail("--contacts = '" + o.contacts_file + "': must be a FILE.vtp");
-  if (args.has("--vtk") && o.vtk_file.size() <= 4 && o.vtk_file.ends_with(".vtp"))
-    args.fail("--vtk = '" + o.vtk_file + "': needs a file name before .vtp");
+  if (args.has("--vtk") && ((o.vtk_file.size() <= 4 && o.vtk_file.ends_with(".vtp")) || o.vtk_file == ".pvtp"))
+    args.fail("--vtk = '" + o.vtk_file + "': needs a file name before the extension");
   o.json = args.has("--json");
   o.checkpoint_file = args.get_string("--checkpoint", "");
   o.checkpoint_every = static_cast<std::uint64_t>(args.get_int("--checkpoint-every", 0, 0, 1ll << 40));

@@ -181,6 +181,33 @@ def main():
                 check(field(fd, "TimeValue") == fr["time"], f"pvd: {ds.get('file')} TimeValue")
         print(f"series.pvd: {len(sets)} datasets at t = {[float(s.get('timestep')) for s in sets]}")
 
+    # --- parallel file (.pvtp), read as ParaView does: the pieces it lists, as one data set ---
+    pa = exp["parallel"]
+    path = os.path.join(root, pa["file"])
+    before = errors.text()
+    r = vtk.vtkXMLPPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    new = errors.text()[len(before):]
+    check(r.GetErrorCode() == 0 and "ERROR" not in new and "Warning" not in new, f"{path}: VTK reported: {new.strip()}")
+    check(r.GetNumberOfPieces() == pa["pieces"], f"{path}: {r.GetNumberOfPieces()} pieces, expected {pa['pieces']}")
+    p, q = r.GetOutput(), read_polydata(os.path.join(root, pa["same_as"]), errors)
+    check(p.GetPoints() is not None, f"{path}: no points")
+    if q is not None and p.GetPoints() is not None:
+        check(p.GetNumberOfPoints() == q.GetNumberOfPoints() and p.GetNumberOfVerts() == q.GetNumberOfVerts(),
+              f"{path}: {p.GetNumberOfPoints()} points, {p.GetNumberOfVerts()} vertices")
+        same = vtk_to_numpy(p.GetPoints().GetData()).tolist() == vtk_to_numpy(q.GetPoints().GetData()).tolist()
+        names = [q.GetPointData().GetArrayName(k) for k in range(q.GetPointData().GetNumberOfArrays())]
+        for name in names:
+            a, b = p.GetPointData().GetArray(name), q.GetPointData().GetArray(name)
+            same = same and a is not None and a.GetDataType() == b.GetDataType() and \
+                a.GetNumberOfComponents() == b.GetNumberOfComponents() and \
+                vtk_to_numpy(a).tolist() == vtk_to_numpy(b).tolist()
+        check(same, f"{path}: not the points and arrays of {pa['same_as']}")
+        check(field(p, "TimeValue") == field(q, "TimeValue") and field(p, "step") == field(q, "step"),
+              f"{path}: TimeValue and step")
+        print(f"{pa['file']}: {r.GetNumberOfPieces()} piece(s), {p.GetNumberOfPoints()} points, the arrays of {pa['same_as']}")
+
     if failures:
         print("FAIL:\n  " + "\n  ".join(failures))
         return 1

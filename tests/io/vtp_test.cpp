@@ -201,6 +201,64 @@ TEST_CASE("vtp files: io_error naming the path when it cannot be written") {
   CHECK_THROWS_AS(pvd.write(), io_error);
 }
 
+TEST_CASE("pvtp: one process writes one piece, the bytes of its .vtp, and a header declaring its arrays") {
+  namespace fs = std::filesystem;
+  const fs::path d = fs::temp_directory_path() / "rheodem_pvtp_test";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  auto s = test::sheared_scene();
+  const std::string path = (d / "frame.pvtp").string();
+  io::write_pvtp(path, s);
+  std::ostringstream os(std::ios::binary);
+  io::write_vtp(os, s);
+  CHECK(io::pvtp_piece_file(path, 0) == (d / "frame_0.vtp").string());
+  REQUIRE(fs::exists(d / "frame_0.vtp"));
+  CHECK(slurp(d / "frame_0.vtp") == os.str());  // the piece is the process's .vtp
+  CHECK(!fs::exists(d / "frame_1.vtp"));
+  // the header: every array of the piece declared with its type and components, in its section,
+  // the piece by its name relative to the header's folder, and the piece's field data
+  const std::string h = slurp(d / "frame.pvtp");
+  const vtp_file piece = parse_vtp(os.str());
+  CHECK(h.find("<VTKFile type=\"PPolyData\"") != std::string::npos);
+  CHECK(h.find("<PPolyData GhostLevel=\"0\">") != std::string::npos);
+  CHECK(h.find("<Piece Source=\"frame_0.vtp\"/>") != std::string::npos);
+  CHECK(h.find("Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">" + io::detail::xml_number(s.time) + "<") !=
+        std::string::npos);
+  std::size_t declared = 0;
+  for (const auto& [key, a] : piece.arrays) {
+    if (a.section == "Verts") continue;  // (connectivity needs no declaration, as in VTK's own writer)
+    const std::string open = "<P" + a.section + ">", close = "</P" + a.section + ">";
+    const auto b = h.find(open), e = h.find(close);
+    REQUIRE_MESSAGE(b != std::string::npos, open);
+    std::string decl = "<PDataArray type=\"" + a.type + "\" Name=\"" + a.name + "\"";
+    if (a.components != 1) decl += " NumberOfComponents=\"" + std::to_string(a.components) + "\"";
+    const auto at = h.find(decl + "/>", b);
+    CHECK_MESSAGE((at != std::string::npos && at < e), key);
+    ++declared;
+  }
+  CHECK(declared == 9);  // 8 point arrays and the points
+  // what write_pvtp refuses, naming the path
+  CHECK_THROWS_AS(io::write_pvtp((d / "frame.vtp").string(), s), io_error);
+  CHECK_THROWS_AS(io::write_pvtp(".pvtp", s), io_error);
+  const std::string bad = "/nonexistent-dir-for-rheodem/x.pvtp";
+  try {
+    io::write_pvtp(bad, s);
+    FAIL("no exception");
+  } catch (const io_error& e) {
+    CHECK(std::string(e.what()).find("/nonexistent-dir-for-rheodem/x_0.vtp") != std::string::npos);
+  }
+  // a series of parallel frames: FILE_<frame>.pvtp in the .pvd
+  io::vtp_series frames((d / "run.pvtp").string(), {});
+  CHECK(frames.parallel());
+  frames.write(s, 0);
+  frames.write(s, 7);
+  CHECK(fs::exists(d / "run_000007.pvtp"));
+  CHECK(fs::exists(d / "run_000007_0.vtp"));
+  CHECK(slurp(d / "run.pvd").find("file=\"run_000007.pvtp\"") != std::string::npos);
+  CHECK_THROWS_AS(io::vtp_series((d / "run.vtk").string(), {}), io_error);
+  fs::remove_all(d);
+}
+
 TEST_CASE("contacts vtp: a known two-particle contact across the periodic boundary") {
   auto s = two_particle_contact();
   REQUIRE(s.nlist.size() == 1);
@@ -343,6 +401,7 @@ TEST_CASE("vtp: files for the VTK reader test") {
   }
   pvd.write();
   io::write_vtp((d / "particles.vtp").string(), s);
+  io::write_pvtp((d / "particles.pvtp").string(), s);  // one piece, particles_0.vtp
   io::write_contacts_vtp((d / "contacts.vtp").string(), s);  // refreshes the samples
   std::vector<std::uint32_t> count;
   std::vector<double> fraction;
@@ -387,7 +446,7 @@ TEST_CASE("vtp: files for the VTK reader test") {
   for (std::size_t k = 0; k < frames.size(); ++k)
     js << (k ? "," : "") << "{\"time\":" << io::detail::xml_number(frames[k].first)
        << ",\"file\":\"frames/series_00000" << k << ".vtp\",\"n\":" << frames[k].second << '}';
-  js << "]}}\n";
+  js << "]},\"parallel\":{\"file\":\"particles.pvtp\",\"same_as\":\"particles.vtp\",\"pieces\":1}}\n";
   js.close();
   REQUIRE(js);
   // the files parse here too

@@ -4,8 +4,10 @@
 # back with VTK's own readers (python3-vtk9) and compared with the files of one process:
 #   * homogeneous_shear, the same short run on one process and on 3 ranks: the .vtp series
 #     (--vtk-every), the final .vtp, the legacy .vtk, the LAMMPS dump and the contact network;
+#   * the same on 3 ranks as parallel files (--vtk FILE.pvtp: each rank writes its own piece),
+#     read with VTK's vtkXMLPPolyDataReader: the final .pvtp and every .pvtp frame of the series;
 #   * couette_slice, a checkpoint written on 2 ranks resumed on one process and on 3 ranks: the
-#     final .vtp, the contact network; and the settled --lammps-data file of a 2-rank run.
+#     final .vtp (and .pvtp), the contact network; and the settled --lammps-data file of a 2-rank run.
 # Each particle by id: every array within 1e-7 of its scale (the trajectories differ by round-off,
 # ~1e-12 over these ~1500 steps), positions up to a periodic (Lees-Edwards) image; each contact
 # by its id pair: forces and overlap within 1e-7 of the largest, age within 1e-9, the same stuck
@@ -20,6 +22,7 @@ for who in one three; do
     --dump "$work/s_$who.dump" > "$work/s_$who.json" 2>/dev/null
   "${run[@]}" "$shear" "${h[@]}" --vtk "$work/s_$who.vtk" > /dev/null 2>&1
 done
+"$mpirun" --oversubscribe -np 3 "$shear" "${h[@]}" --vtk "$work/p_three.pvtp" --vtk-every 400 > /dev/null 2>&1
 c=(--box 5 --kn 2e4 --warmup 0.1 --json)
 "$mpirun" --oversubscribe -np 2 "$couette" "${c[@]}" --time 0.4 --checkpoint "$work/ck.bin" \
   --lammps-data "$work/settled.data" > /dev/null 2>&1
@@ -27,10 +30,12 @@ c=(--box 5 --kn 2e4 --warmup 0.1 --json)
   > "$work/c_one.json" 2>/dev/null
 "$mpirun" --oversubscribe -np 3 "$couette" "${c[@]}" --time 0.5 --resume "$work/ck.bin" --vtk "$work/c_three.vtp" \
   --contacts "$work/cc_three.vtp" > "$work/c_three.json" 2>/dev/null
+"$mpirun" --oversubscribe -np 3 "$couette" "${c[@]}" --time 0.5 --resume "$work/ck.bin" --vtk "$work/cp_three.pvtp" \
+  > /dev/null 2>&1
 /usr/bin/python3 - "$work" <<'PY'
 import json, sys
 import numpy as np
-from vtk import vtkXMLPolyDataReader, vtkGenericDataObjectReader
+from vtk import vtkXMLPolyDataReader, vtkXMLPPolyDataReader, vtkGenericDataObjectReader
 from vtk.util.numpy_support import vtk_to_numpy
 
 w = sys.argv[1]
@@ -40,14 +45,17 @@ def report(ok, what):
     print(("ok  " if ok else "FAIL") + " " + what)
     bad += not ok
 
-def read(path):
-    r = vtkXMLPolyDataReader() if path.endswith(".vtp") else vtkGenericDataObjectReader()
+def read(path, pieces=None):
+    xml = path.endswith(".vtp") or path.endswith(".pvtp")
+    r = vtkXMLPPolyDataReader() if path.endswith(".pvtp") else vtkXMLPolyDataReader() if xml else vtkGenericDataObjectReader()
     r.SetFileName(path)
-    if not path.endswith(".vtp"):
+    if not xml:
         r.ReadAllScalarsOn()  # the legacy reader keeps only the first scalar and vector arrays otherwise
         r.ReadAllVectorsOn()
     r.Update()
     assert r.GetErrorCode() == 0, f"VTK could not read {path}"
+    if pieces is not None:  # a parallel file: one piece per rank
+        report(r.GetNumberOfPieces() == pieces, f"{path.split('/')[-1]}: {r.GetNumberOfPieces()} pieces of {pieces}")
     return r.GetOutput()
 
 def by_id(data, n):
@@ -159,12 +167,24 @@ for f in frames:  # the frames' tilt differs from the final box's: compare all b
         a.pop("position"), b.pop("position")
     same_particles(a, b, box, f"frame {f}")
 same_contacts(f"{w}/sc_one.vtp", f"{w}/sc_three.vtp", "homogeneous_shear --contacts")
+# the parallel files of 3 ranks: every id once over the pieces, the one-process values
+same_particles(by_id(read(f"{w}/s_one.vtp"), n), by_id(read(f"{w}/p_three.pvtp", 3), n), box, "homogeneous_shear --vtk .pvtp")
+pframes = sorted(f for f in __import__("os").listdir(w) if f.startswith("p_three_") and f.endswith(".pvtp"))
+report(len(pframes) == len(frames), f"homogeneous_shear --vtk-every with .pvtp: {len(pframes)} frames")
+for f in pframes:
+    a, b = by_id(read(f"{w}/{f.replace('p_three_', 's_one_').replace('.pvtp', '.vtp')}"), n), by_id(read(f"{w}/{f}", 3), n)
+    if a is not None and b is not None:
+        a.pop("position"), b.pop("position")
+    same_particles(a, b, box, f"frame {f}")
+pvd = open(f"{w}/p_three.pvd").read()
+report(all(f'file="{f}"' in pvd for f in pframes), "p_three.pvd lists every .pvtp frame")
 
 # couette_slice: a checkpoint of 2 ranks resumed on one process and on 3 ranks
 n = json.load(open(f"{w}/c_one.json"))["n_particles"]
 cbox = (5.0, 0.0, 0.0, 0.0, False, False)  # periodic along x only, L_x = --box
 same_particles(by_id(read(f"{w}/c_one.vtp"), n), by_id(read(f"{w}/c_three.vtp"), n), cbox, "couette_slice --vtk .vtp")
 same_contacts(f"{w}/cc_one.vtp", f"{w}/cc_three.vtp", "couette_slice --contacts")
+same_particles(by_id(read(f"{w}/c_one.vtp"), n), by_id(read(f"{w}/cp_three.pvtp", 3), n), cbox, "couette_slice --vtk .pvtp")
 # the settled bed of the 2-rank run, as LAMMPS reads it: the header's count, every id once, inside the box
 text = open(f"{w}/settled.data").read().split("\n")
 atoms = int(next(l for l in text if l.strip().endswith("atoms")).split()[0])

@@ -19,6 +19,10 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
 #include <map>
 #include <type_traits>
@@ -30,6 +34,7 @@
 #include "rheodem/integrate/gear.hpp"
 #include "rheodem/integrate/leapfrog.hpp"
 #include "rheodem/io/checkpoint.hpp"
+#include "rheodem/io/vtp.hpp"
 #include "rheodem/measure/sampler.hpp"
 #include "rheodem/parallel/grid_domain.hpp"
 #include "rheodem/parallel/slab_domain.hpp"
@@ -720,6 +725,59 @@ TEST_CASE_TEMPLATE("slab domain: ranks that own no particle", I, integrate::velo
       CHECK(worst < 1e-8);
     }
   }
+}
+
+TEST_CASE("slab domain: a parallel .pvtp, one piece per rank; a piece that cannot be written stops every rank") {
+  namespace fs = std::filesystem;
+  mpi_sim s;
+  set_up(s, 7, 0.3);
+  s.initialize();
+  for (int k = 0; k < 20; ++k) s.advance();
+  const int rank = world_rank(), ranks = world_size();
+  // (one folder per rank count: ctest may run the mpi_np cases side by side)
+  const fs::path dir = fs::temp_directory_path() / ("rheodem_mpi_pvtp_" + std::to_string(ranks));
+  if (rank == 0) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  s.domain.barrier();
+  auto slurp = [](const std::string& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string path = (dir / "frame.pvtp").string();
+  io::write_pvtp(path, s);
+  // this rank's piece is the .vtp of the particles it owns (the partition case above: every id once)
+  std::ostringstream own(std::ios::binary);
+  io::write_vtp(own, s);
+  CHECK(slurp(io::pvtp_piece_file(path, rank)) == own.str());
+  CHECK(own.str().find("NumberOfPoints=\"" + std::to_string(s.parts.n_owned()) + "\"") != std::string::npos);
+  if (rank == 0) {
+    const std::string h = slurp(path);
+    std::size_t listed = 0;
+    for (auto at = h.find("<Piece Source="); at != std::string::npos; at = h.find("<Piece Source=", at + 1)) ++listed;
+    CHECK(listed == static_cast<std::size_t>(ranks));
+    for (int r = 0; r < ranks; ++r)
+      CHECK(h.find("<Piece Source=\"frame_" + std::to_string(r) + ".vtp\"/>") != std::string::npos);
+  }
+  // A folder where the last rank's piece should go: that rank cannot write it, and every rank
+  // throws (none is left waiting for the header), the last one with the piece's name.
+  const std::string blocked = (dir / "blocked.pvtp").string();
+  if (rank == 0) fs::create_directory(io::pvtp_piece_file(blocked, ranks - 1));
+  s.domain.barrier();
+  std::string what;
+  try {
+    io::write_pvtp(blocked, s);
+  } catch (const io_error& e) {
+    what = e.what();
+  }
+  CAPTURE(what);
+  CHECK(!what.empty());
+  if (rank == ranks - 1) CHECK(what.find(io::pvtp_piece_file(blocked, ranks - 1)) != std::string::npos);
+  s.domain.barrier();
+  if (rank == 0) CHECK(!fs::exists(blocked));  // no header for an incomplete set
+  s.domain.barrier();
+  if (rank == 0) fs::remove_all(dir);
 }
 
 TEST_CASE("slab domain: a blow-up on one rank stops every rank, with its message") {

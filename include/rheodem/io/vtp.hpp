@@ -6,13 +6,14 @@
 //   pvd.add(sim.time, "frame_000000.vtp");  pvd.write();
 //   io::vtp_series frames("run.vtp", t_star);          // run_000000.vtp, ... and run.pvd
 //   frames.write(sim, sim.step / every);
+//   io::write_pvtp("frame.pvtp", sim);                 // over MPI ranks: one piece per rank
 //
 // File layout (docs/output.md): <VTKFile type="PolyData" version="1.0" header_type="UInt64"> with
 // the byte order of the machine (LittleEndian on x86/ARM), one <Piece> with NumberOfPoints =
 // NumberOfVerts = N. Every array is in the <AppendedData encoding="raw"> section: after the '_'
 // marker, each array is an 8-byte unsigned byte count followed by exactly that many bytes; a
 // DataArray's offset attribute is the position of its count relative to the byte after '_'.
-//   Points          Float64 ×3  centres (wrapped into the box)
+//   Points          Float64 ×3  centres (wrapped into the box at the last neighbour-list rebuild)
 //   Verts           connectivity/offsets Int64: vertex i is point i
 //   PointData       id UInt32 (rheodem id, from 0), radius Float64, mass Float64,
 //                   velocity Float64 ×3 (stored: peculiar under Lees–Edwards),
@@ -23,6 +24,9 @@
 //                   stuck and age > t*, measure/order_parameter.hpp)
 //   FieldData       TimeValue Float64 (sim.time), step Int64 (sim.step)
 // Units are the simulation's (d = m = 1 in the example programs).
+// A parallel file FILE.pvtp (<VTKFile type="PPolyData">, GhostLevel 0) holds the same FieldData,
+// declares the arrays (PPointData, PPoints) and lists the pieces FILE_0.vtp, FILE_1.vtp, ... (one
+// per rank, each a .vtp as above of the rank's own particles), relative to its folder.
 //
 // The contacts' counts use the force loop's touching predicate (contact::for_each_contact) and
 // the records of the last step; nothing in the simulation changes (write_vtp takes it const).
@@ -95,24 +99,30 @@ class vtp_builder {
 public:
   enum section { point_data, cell_data, points, verts, lines };
 
+  /// The first `count` values (count × components numbers).
   template <class T>
-  void add(section s, std::string name, int components, const std::vector<T>& values) {
+  void add(section s, std::string name, int components, const T* values, std::size_t count) {
     static_assert(std::is_trivially_copyable_v<T>);
     array a;
     a.s = s;
     a.name = std::move(name);
     a.type = vtk_type_name<T>();
     a.components = components;
-    a.bytes.resize(values.size() * sizeof(T));
-    if (!values.empty()) std::memcpy(a.bytes.data(), values.data(), a.bytes.size());
+    a.bytes.resize(count * sizeof(T));
+    if (count) std::memcpy(a.bytes.data(), values, a.bytes.size());
     arrays_.push_back(std::move(a));
   }
-  void add_vec3(section s, std::string name, const std::vector<vec3>& v) {
+  template <class T>
+  void add(section s, std::string name, int components, const std::vector<T>& values) {
+    add(s, std::move(name), components, values.data(), values.size());
+  }
+  void add_vec3(section s, std::string name, const vec3* v, std::size_t count) {
     std::vector<double> flat;
-    flat.reserve(3 * v.size());
-    for (const auto& x : v) { flat.push_back(x.x); flat.push_back(x.y); flat.push_back(x.z); }
+    flat.reserve(3 * count);
+    for (std::size_t i = 0; i < count; ++i) { flat.push_back(v[i].x); flat.push_back(v[i].y); flat.push_back(v[i].z); }
     add(s, std::move(name), 3, flat);
   }
+  void add_vec3(section s, std::string name, const std::vector<vec3>& v) { add_vec3(s, std::move(name), v.data(), v.size()); }
   /// Field data (inline ASCII, one tuple).
   void field(std::string name, double value) { fields_.push_back({std::move(name), value, false}); }
   void field_int(std::string name, std::int64_t value) { fields_.push_back({std::move(name), static_cast<double>(value), true}); }
@@ -127,17 +137,7 @@ public:
     os << "<?xml version=\"1.0\"?>\n"
        << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"" << vtk_byte_order()
        << "\" header_type=\"UInt64\">\n  <PolyData>\n";
-    if (!fields_.empty()) {
-      os << "    <FieldData>\n";
-      for (const auto& f : fields_) {
-        os << "      <DataArray type=\"" << (f.integer ? "Int64" : "Float64") << "\" Name=\"" << xml_escape(f.name)
-           << "\" NumberOfTuples=\"1\" format=\"ascii\">";
-        if (f.integer) os << static_cast<std::int64_t>(f.value);
-        else os << xml_number(f.value);
-        os << "</DataArray>\n";
-      }
-      os << "    </FieldData>\n";
-    }
+    write_fields(os);
     os << "    <Piece NumberOfPoints=\"" << n_points << "\" NumberOfVerts=\"" << n_verts << "\" NumberOfLines=\""
        << n_lines << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
     auto section_block = [&](section s, const char* tag) {
@@ -168,7 +168,48 @@ public:
     os << "\n  </AppendedData>\n</VTKFile>\n";
   }
 
+  /// The parallel file (.pvtp) of pieces with these arrays: the field data, the arrays' names,
+  /// types and components (PPointData, PCellData, PPoints), and each piece's file, relative to the
+  /// .pvtp's folder. (Connectivity and offsets need no declaration: VTK's own writer gives none.)
+  void write_parallel(std::ostream& os, const std::vector<std::string>& pieces) const {
+    os << "<?xml version=\"1.0\"?>\n"
+       << "<VTKFile type=\"PPolyData\" version=\"1.0\" byte_order=\"" << vtk_byte_order()
+       << "\" header_type=\"UInt64\">\n  <PPolyData GhostLevel=\"0\">\n";
+    write_fields(os);
+    auto section_block = [&](section s, const char* tag) {
+      bool any = false;
+      for (const auto& a : arrays_) any = any || a.s == s;
+      if (!any) return;
+      os << "    <" << tag << ">\n";
+      for (const auto& a : arrays_) {
+        if (a.s != s) continue;
+        os << "      <PDataArray type=\"" << a.type << "\" Name=\"" << xml_escape(a.name) << "\"";
+        if (a.components != 1) os << " NumberOfComponents=\"" << a.components << "\"";
+        os << "/>\n";
+      }
+      os << "    </" << tag << ">\n";
+    };
+    section_block(point_data, "PPointData");
+    section_block(cell_data, "PCellData");
+    section_block(points, "PPoints");
+    for (const auto& piece : pieces) os << "    <Piece Source=\"" << xml_escape(piece) << "\"/>\n";
+    os << "  </PPolyData>\n</VTKFile>\n";
+  }
+
 private:
+  void write_fields(std::ostream& os) const {
+    if (fields_.empty()) return;
+    os << "    <FieldData>\n";
+    for (const auto& f : fields_) {
+      os << "      <DataArray type=\"" << (f.integer ? "Int64" : "Float64") << "\" Name=\"" << xml_escape(f.name)
+         << "\" NumberOfTuples=\"1\" format=\"ascii\">";
+      if (f.integer) os << static_cast<std::int64_t>(f.value);
+      else os << xml_number(f.value);
+      os << "</DataArray>\n";
+    }
+    os << "    </FieldData>\n";
+  }
+
   struct array {
     section s;
     std::string name;
@@ -232,32 +273,34 @@ void particle_contact_counts(const Sim& sim, double t_star, std::vector<std::uin
   }
 }
 
-/// Write the particles of `sim` as a .vtp to a stream (open it in binary mode).
+namespace detail {
+/// The arrays of a particle file of the particles this process owns (all of them on one process;
+/// a rank's own, ghosts left out, in a distributed run) into b; returns their number.
 template <class Sim>
-void write_vtp(std::ostream& os, const Sim& sim, const vtp_options& opt = {}) {
-  using B = detail::vtp_builder;
+std::size_t particle_arrays(vtp_builder& b, const Sim& sim, const vtp_options& opt) {
+  using B = vtp_builder;
   const auto& p = sim.parts;
-  const std::size_t n = p.size();
-  B b;
+  const std::size_t n = p.n_owned();
   b.field("TimeValue", sim.time);
   b.field_int("step", static_cast<std::int64_t>(sim.step));
-  b.add(B::point_data, "id", 1, p.id);
-  b.add(B::point_data, "radius", 1, p.radius);
-  b.add(B::point_data, "mass", 1, p.mass);
-  b.add_vec3(B::point_data, "velocity", p.velocity);
+  b.add(B::point_data, "id", 1, p.id.data(), n);
+  b.add(B::point_data, "radius", 1, p.radius.data(), n);
+  b.add(B::point_data, "mass", 1, p.mass.data(), n);
+  b.add_vec3(B::point_data, "velocity", p.velocity.data(), n);
   if constexpr (Sim::boundary_type::streaming_type::active) {
     const auto flow = sim.box.streaming();
     std::vector<vec3> lab(n);
     for (std::size_t i = 0; i < n; ++i) lab[i] = flow.to_lab(p.velocity[i], p.position[i]);
     b.add_vec3(B::point_data, "lab_velocity", lab);
   }
-  b.add_vec3(B::point_data, "omega", p.omega);
+  b.add_vec3(B::point_data, "omega", p.omega.data(), n);
+  // (counted over the contacts this process holds: an owned particle's contacts with ghosts too)
   std::vector<std::uint32_t> count;
   std::vector<double> fraction;
   particle_contact_counts(sim, opt.t_star, count, fraction);
-  b.add(B::point_data, "contacts", 1, count);
-  if constexpr (Sim::record::tracked) b.add(B::point_data, "enduring_fraction", 1, fraction);
-  b.add_vec3(B::points, "Points", p.position);
+  b.add(B::point_data, "contacts", 1, count.data(), n);
+  if constexpr (Sim::record::tracked) b.add(B::point_data, "enduring_fraction", 1, fraction.data(), n);
+  b.add_vec3(B::points, "Points", p.position.data(), n);
   std::vector<std::int64_t> conn(n), offs(n);
   for (std::size_t i = 0; i < n; ++i) {
     conn[i] = static_cast<std::int64_t>(i);
@@ -265,6 +308,24 @@ void write_vtp(std::ostream& os, const Sim& sim, const vtp_options& opt = {}) {
   }
   b.add(B::verts, "connectivity", 1, conn);
   b.add(B::verts, "offsets", 1, offs);
+  return n;
+}
+
+/// This process's rank and the number of ranks (0 and 1 without a distributed domain).
+template <class Sim>
+std::pair<int, int> rank_of(const Sim& sim) {
+  if constexpr (Sim::domain_type::distributed) return {sim.domain.rank(), sim.domain.ranks()};
+  else return {0, 1};
+}
+}  // namespace detail
+
+/// Write the particles of `sim` as a .vtp to a stream (open it in binary mode). The particles are
+/// those this process owns: all of them on one process, a rank's own in a distributed run (for
+/// the whole system there, write the gathered copy, parallel/whole_system.hpp, or use write_pvtp).
+template <class Sim>
+void write_vtp(std::ostream& os, const Sim& sim, const vtp_options& opt = {}) {
+  detail::vtp_builder b;
+  const std::size_t n = detail::particle_arrays(b, sim, opt);
   b.write(os, n, n, 0);
   if (!os) throw io_error("write_vtp: write failed");
 }
@@ -275,6 +336,54 @@ void write_vtp(const std::string& path, const Sim& sim, const vtp_options& opt =
   auto f = detail::open_binary(path, "write_vtp");
   write_vtp(static_cast<std::ostream&>(f), sim, opt);
   detail::finish_file(f, path, "write_vtp");
+}
+
+/// "FILE_3.vtp": piece `rank` of the parallel file FILE.pvtp (VTK's own parallel writer's names).
+inline std::string pvtp_piece_file(const std::string& pvtp_path, int rank) {
+  return pvtp_path.substr(0, pvtp_path.size() - 5) + "_" + std::to_string(rank) + ".vtp";
+}
+
+/// Write the particles of a simulation, distributed or not, as a parallel PolyData file, which
+/// ParaView, VTK's vtkXMLPPolyDataReader and OVITO open as one data set: every rank writes the
+/// particles it owns to its piece FILE_<rank>.vtp (the format of write_vtp) beside FILE.pvtp, and
+/// rank 0 writes FILE.pvtp, which lists the pieces and declares their arrays. No particle
+/// crosses the network, so it suits frames of large runs, where write_vtp of a gathered copy
+/// sends every particle to rank 0. Collective (every rank calls it); on one process it writes one
+/// piece. A rank that cannot write its piece makes every rank throw io_error (the failing
+/// rank's message on that rank), so no rank is left waiting; on return the set is complete.
+template <class Sim>
+void write_pvtp(const std::string& path, const Sim& sim, const vtp_options& opt = {}) {
+  if (path.size() <= 5 || !path.ends_with(".pvtp")) throw io_error("write_pvtp: '" + path + "' must be a FILE.pvtp");
+  const auto [rank, ranks] = detail::rank_of(sim);
+  std::string error;
+  auto attempt = [&](auto&& write) {
+    try {
+      write();
+    } catch (const io_error& e) {
+      error = e.what();
+    }
+    if (sim.domain.any(!error.empty())) {
+      if (error.empty()) error = "write_pvtp: another rank could not write its part of '" + path + "'";
+      throw io_error(error);
+    }
+  };
+  detail::vtp_builder b;
+  const std::size_t n = detail::particle_arrays(b, sim, opt);
+  attempt([&] {
+    const std::string piece = pvtp_piece_file(path, rank);
+    auto f = detail::open_binary(piece, "write_pvtp");
+    b.write(f, n, n, 0);
+    detail::finish_file(f, piece, "write_pvtp");
+  });
+  // rank 0 writes the header after every piece is written (the reduction above is the barrier)
+  attempt([&] {
+    if (rank != 0) return;
+    std::vector<std::string> pieces;
+    for (int r = 0; r < ranks; ++r) pieces.push_back(detail::relative_to_folder_of(pvtp_piece_file(path, r), path));
+    auto f = detail::open_binary(path, "write_pvtp");
+    b.write_parallel(f, pieces);
+    detail::finish_file(f, path, "write_pvtp");
+  });
 }
 
 /// "stem_000042.vtp": the numbered file of a series (six digits, more when needed).
@@ -340,27 +449,35 @@ private:
 /// A time series of particle snapshots: FILE_<frame>.vtp per write() and the collection FILE.pvd,
 /// rewritten with every frame (a run stopped early leaves a valid series). The frame number is the
 /// caller's (e.g. step / interval), so the names say where in the run a frame belongs.
+/// Given FILE.pvtp instead, every frame is a parallel file, FILE_<frame>.pvtp with its pieces
+/// (write_pvtp), write() is collective over the ranks and rank 0 writes the .pvd; given FILE.vtp,
+/// write() writes what the process holds (over ranks: call it with the gathered copy, on rank 0).
 class vtp_series {
 public:
-  /// vtp_file: FILE.vtp, the stem of the frames and of FILE.pvd; options: as for write_vtp.
-  vtp_series(const std::string& vtp_file, vtp_options options) : options_(options) {
-    if (vtp_file.size() <= 4 || !vtp_file.ends_with(".vtp"))
-      throw io_error("vtp_series: '" + vtp_file + "' must be a FILE.vtp");
-    stem_ = vtp_file.substr(0, vtp_file.size() - 4);
+  /// file: FILE.vtp or FILE.pvtp, the stem of the frames and of FILE.pvd; options: as for write_vtp.
+  vtp_series(const std::string& file, vtp_options options) : options_(options), parallel_(file.ends_with(".pvtp")) {
+    const std::size_t ext = parallel_ ? 5 : 4;
+    if (file.size() <= ext || !(parallel_ || file.ends_with(".vtp")))
+      throw io_error("vtp_series: '" + file + "' must be a FILE.vtp or a FILE.pvtp");
+    stem_ = file.substr(0, file.size() - ext);
     pvd_ = pvd_series(stem_ + ".pvd");
   }
   template <class Sim>
   void write(const Sim& s, std::uint64_t frame) {
-    const std::string file = numbered_file(stem_, frame);
-    write_vtp(file, s, options_);
+    const std::string file = numbered_file(stem_, frame, parallel_ ? ".pvtp" : ".vtp");
+    if (parallel_) write_pvtp(file, s, options_);
+    else write_vtp(file, s, options_);
     pvd_.add(s.time, file);
-    pvd_.write();
+    if (!parallel_ || detail::rank_of(s).first == 0) pvd_.write();
   }
+  /// Whether the frames are parallel files (write() is then collective).
+  bool parallel() const noexcept { return parallel_; }
   const pvd_series& collection() const noexcept { return pvd_; }
 
 private:
   std::string stem_;
   vtp_options options_;
+  bool parallel_;
   pvd_series pvd_;
 };
 
