@@ -78,15 +78,22 @@ int main(int argc, char** argv) {
     const auto& tm = s.timers;
     const double force = s.domain.max(tm.force), neighbour = s.domain.max(tm.neighbour),
                  integrate = s.domain.max(tm.integrate), check = s.domain.max(tm.rebuild_check), guard = s.domain.max(tm.guard);
+    // the largest rank's neighbour grid (cells), and the grid one process would lay over the whole box
+    const double cells = s.domain.max(static_cast<double>(s.nlist.grid.count()));
+    auto whole = s.nlist;
+    whole.window = {};
+    whole.bin(s.parts, s.box);
+    const double box_cells = static_cast<double>(whole.grid.count());
     if (n_samples > 0) sum *= 1.0 / static_cast<double>(n_samples);
     if (rank == 0)
       std::printf("{\"n\": %.0f, \"ranks\": %d, \"threads\": %d, \"steps\": %lld, \"skin\": %g, \"rank_grid\": \"%s\", "
                   "\"wall_s\": %.6g, \"particle_steps_per_s\": %.6g, \"cpu_s\": %.6g, \"rebuilds\": %zu, "
-                  "\"ghost_fraction\": %.4g, \"comm_s\": %.6g, \"bytes_per_step\": %.6g, "
+                  "\"ghost_fraction\": %.4g, \"comm_s\": %.6g, \"bytes_per_step\": %.6g, \"grid_cells_per_rank\": %.0f, "
+                  "\"grid_cells_whole_box\": %.0f, "
                   "\"time_breakdown_s\": {\"force\": %.6g, \"neighbour\": %.6g, \"rebuild_check\": %.6g, \"integrate\": %.6g, "
                   "\"guard\": %.6g}, \"samples\": %lld, \"stress\": {\"xx\": %.8g, \"yy\": %.8g, \"zz\": %.8g, \"xy\": %.8g}}\n",
                   n, s.domain.ranks(), parallel::max_threads(), steps, p.skin, parallel::grid_domain::grid_text(s.domain.dims()).c_str(), wall, n * double(steps) / wall, cpu,
-                  s.nlist.builds - builds0, ghosts / n, comm, bytes / double(steps), force, neighbour, check, integrate,
+                  s.nlist.builds - builds0, ghosts / n, comm, bytes / double(steps), cells, box_cells, force, neighbour, check, integrate,
                   guard, n_samples, sum(0, 0), sum(1, 1), sum(2, 2), sum(0, 1));
   } catch (const rheodem::error& e) {
     std::fprintf(stderr, "bench_mpi (rank %d): %s\n", rank, e.what());

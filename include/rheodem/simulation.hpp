@@ -265,6 +265,7 @@ public:
     if constexpr (Domain::distributed) {
       ghost_cutoff = domain.max(nlist.cutoff_max(parts));
       domain.lay_out(box, ghost_cutoff);
+      nlist.window = domain.list_window(box, ghost_cutoff);  // the grid covers this rank's share
       if constexpr (n_walls > 0) domain.migrate(parts, box, table, integrator, wall_records);
       else domain.migrate(parts, box, table, integrator);
     }

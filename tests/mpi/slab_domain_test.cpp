@@ -965,6 +965,58 @@ TEST_CASE("slab domain: the walled Couette slice with gravity, slabs along x, y,
   }
 }
 
+/// The list a rank builds on its windowed grid against the one the whole-box grid gives for the
+/// same particles (built afresh, no window): the same pairs, images and order. Where a window is
+/// expected (`windows`: a cut axis whose grown sub-box is narrower than the box, and for a sliding
+/// x a cut y as well), every rank has one and the ranks' grids hold fewer cells than the whole box's.
+template <class Sim>
+void check_window_list(Sim& s, bool windows, const std::string& what) {
+  CAPTURE(what);
+  s.rebuild();  // the list of the present positions, on the rank's window
+  auto whole = s.nlist;
+  whole.window = {};
+  whole.build(s.parts, s.box, s.time);
+  CHECK(whole.offsets == s.nlist.offsets);
+  CHECK(whole.partner == s.nlist.partner);
+  CHECK(whole.image == s.nlist.image);
+  CHECK(s.nlist.grid.count() <= whole.grid.count());
+  const double with = s.domain.sum(s.nlist.window.any() ? 1.0 : 0.0);
+  if (world_size() == 1) CHECK(with == 0);  // nothing cut: the single process's grid
+  if (world_size() > 1 && windows) {
+    CHECK(with == world_size());
+    CHECK(s.domain.sum(static_cast<double>(s.nlist.grid.count())) <
+          s.domain.sum(static_cast<double>(whole.grid.count())));
+  }
+}
+
+TEST_CASE("grid domain: the neighbour grid covers the rank's share, the list is the whole box's") {
+  // Sheared boxes at offsets 0, a quarter of the box and short of the fold at L_x/2, every layout
+  // (a window along y carries the sliding rows' x-offset into the binned images; along x it needs
+  // one along y), 60 steps in (rebuilds, migrations, a fold at 0.48), and the walled Couette slice.
+  for (const auto& layout : {slabs_along(2), slabs_along(1), slabs_along(0), balanced()})
+    for (double strain0 : {0.0, 0.25, 0.48}) {
+      serial_sim one;
+      mpi_sim many;
+      many.domain = parallel::grid_domain(MPI_COMM_WORLD, layout);
+      set_up(one, 7, 0.3);
+      start_from(one, many, strain0);
+      for (int k = 0; k < 60; ++k) many.advance();
+      if (strain0 > 0) CHECK(std::abs(many.box.tilt_xy()) > 1);  // the sliding rows' offset is not small
+      // (slabs along x: no window, y is uncut and the sliding rows would carry images out of it)
+      check_window_list(many, layout != slabs_along(0), layout_name(layout) + " at strain " + std::to_string(strain0));
+    }
+  for (const auto& layout : {slabs_along(0), slabs_along(1), balanced()}) {
+    couette_serial one;
+    couette_mpi many;
+    many.domain = parallel::grid_domain(MPI_COMM_WORLD, layout);
+    start_couette(one, many, 0, 0.3);
+    for (int k = 0; k < 60; ++k) many.advance();
+    // (x slabs of the 5 d slice: on 2 ranks the grown sub-box is wider than the box, on 3 as
+    // many cells wide as the box; not a case for counting cells)
+    check_window_list(many, layout != slabs_along(0) || world_size() > 3, "couette, " + layout_name(layout));
+  }
+}
+
 TEST_CASE("slab domain: the Couette run's measurements and checkpoints over ranks") {
   // scenes::couette_run over the ranks (slabs along x) against one process. The single process
   // settles the bed (1.5 t0: fallen onto the floor, still compacting) and saves it; the ranks

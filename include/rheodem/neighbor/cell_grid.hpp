@@ -15,6 +15,19 @@
 
 namespace rheodem::neighbor {
 
+/// The part of the box a neighbour grid covers, axis by axis. Along an axis with a window the
+/// cells span [lo, hi) only (non-periodic), and every particle is binned at its image inside it;
+/// along the others they span the box. A distributed run's rank sets it to its sub-box grown by
+/// the ghost cutoff (parallel::grid_domain::list_window), so that its grid, and the work and
+/// memory of every build, scale with what the rank holds, not with the whole box. The listed
+/// pairs do not depend on it: which pairs and images are listed is decided from the particles'
+/// own positions, the grid only proposes the candidates.
+struct list_window {
+  std::array<bool, 3> active{false, false, false};
+  vec3 lo{}, hi{};
+  bool any() const noexcept { return active[0] || active[1] || active[2]; }
+};
+
 struct cell_grid {
   std::array<int, 3> n{1, 1, 1};
   vec3 lo{}, size{1, 1, 1};

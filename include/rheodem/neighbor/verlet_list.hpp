@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "rheodem/boundary/image.hpp"
@@ -46,6 +47,10 @@ public:
   std::vector<pair_image> image;
   cell_grid grid;
   std::size_t builds = 0;
+  /// The part of the box the grid covers (cell_grid.hpp): none, the whole box, on one process; a
+  /// distributed domain sets it to its rank's share before each build. The list is the same
+  /// either way; the grid's size is not.
+  list_window window;
 
   std::size_t size() const noexcept { return partner.size(); }
   std::size_t particle_count() const noexcept { return offsets.empty() ? 0 : offsets.size() - 1; }
@@ -68,9 +73,22 @@ public:
   template <class Boundary>
   void bin(const particles& p, const Boundary& b) {
     const double rc = cutoff_max(p);
-    grid.layout(b.lo, b.hi, Boundary::periodic, rc);
-    if constexpr (Boundary::tilted_images)
-      if (grid.n[1] == 1) grid.collapse(0, b.hi);
+    if (window.any()) {
+      check_window(b);
+      vec3 lo = b.lo, hi = b.hi;
+      std::array<bool, 3> periodic = Boundary::periodic;
+      for (int a = 0; a < 3; ++a)
+        if (window.active[a]) lo[a] = window.lo[a], hi[a] = window.hi[a], periodic[a] = false;
+      // (cells a hair wider than the cutoff: a binned image is shifted by a box length, and its
+      // rounding must not move a pair at the cutoff two cells apart)
+      grid.layout(lo, hi, periodic, rc * (1 + 1e-9));
+      if constexpr (Boundary::tilted_images)
+        if (grid.n[1] == 1 && !window.active[1]) grid.collapse(0, hi);
+    } else {
+      grid.layout(b.lo, b.hi, Boundary::periodic, rc);
+      if constexpr (Boundary::tilted_images)
+        if (grid.n[1] == 1) grid.collapse(0, b.hi);
+    }
     // Narrow periodic axes (< 2 cutoffs): a partner may be listed through two images along them.
     any_narrow_ = false;
     for (int a = 0; a < 3; ++a) {
@@ -101,7 +119,13 @@ public:
       const double x = std::max({std::abs(b.lo[a]), std::abs(b.hi[a]), coord});
       reciprocal_ = reciprocal_ && L[a] >= 2 * rc * (1 + 1e-6) && x <= 1e6 * L[a];
     }
-    grid.bin(p.position);
+    if (!window.any()) {
+      grid.bin(p.position);
+      return;
+    }
+    bin_position_.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) bin_position_[i] = image_in_window(b, p.position[i]);
+    grid.bin(bin_position_);
   }
 
   /// Build from the current (wrapped, binned) positions. One pass over the particles: each thread
@@ -222,14 +246,18 @@ private:
     const auto quotient = [&](double r, int a) { return reciprocal ? r * inv_length_[a] : r / L[a]; };
     const vec3 xi = p.position[i];
     const double ai = p.radius[i];
-    const int ci[3] = {grid.index_along(0, xi.x), grid.index_along(1, xi.y), grid.index_along(2, xi.z)};
+    const vec3 xc = window.any() ? bin_position_[i] : xi;  // where i is binned
+    const int ci[3] = {grid.index_along(0, xc.x), grid.index_along(1, xc.y), grid.index_along(2, xc.z)};
+    // The grid wraps around along the periodic axes without a window (a window's cells do not).
+    const bool wrap[3] = {Boundary::periodic[0] && !window.active[0], Boundary::periodic[1] && !window.active[1],
+                          Boundary::periodic[2] && !window.active[2]};
     for (int dz = -1; dz <= 1; ++dz) {
       int cz = ci[2] + dz, sz_row = 0;
-      if (!wrap_cell(2, cz, sz_row, Boundary::periodic[2])) continue;
+      if (!wrap_cell(2, cz, sz_row, wrap[2])) continue;
       if (grid.n[2] == 1 && dz != 0) continue;
       for (int dy = -1; dy <= 1; ++dy) {
         int cy = ci[1] + dy, sy_row = 0;
-        if (!wrap_cell(1, cy, sy_row, Boundary::periodic[1])) continue;
+        if (!wrap_cell(1, cy, sy_row, wrap[1])) continue;
         if (grid.n[1] == 1 && dy != 0) continue;
         // Tilted images (Lees–Edwards): the y-image row slides by sy·tilt_xy in x; search around
         // the cell of the point that slides onto x_i.
@@ -244,7 +272,7 @@ private:
         }
         for (int dx = -1; dx <= 1; ++dx) {
           int cx = cx0 + dx, sx_row = 0;
-          if (!wrap_cell(0, cx, sx_row, Boundary::periodic[0])) continue;
+          if (!wrap_cell(0, cx, sx_row, wrap[0])) continue;
           if (grid.n[0] == 1 && dx != 0) continue;
           const auto c = grid.linear(cx, cy, cz);
           // The items of a cell are in increasing index order (stable counting sort), so scanning
@@ -270,6 +298,38 @@ private:
         }
       }
     }
+  }
+
+  /// The image of x inside the window along its axes (a periodic axis's window is at most a box
+  /// length wide, so there is one), and wrapped into the box along a periodic axis without one. A
+  /// sliding Lees-Edwards row takes its x-offset along: the point is where the particle's image
+  /// lies, which is what the cells must see.
+  template <class Boundary>
+  vec3 image_in_window(const Boundary& b, vec3 x) const noexcept {
+    const vec3 L = b.length();
+    for (int a : {2, 1, 0}) {
+      if (!Boundary::periodic[a]) continue;
+      const double from = window.active[a] ? window.lo[a] : b.lo[a];
+      const double s = -std::floor((x[a] - from) / L[a]);
+      if (s == 0) continue;
+      x[a] += s * L[a];
+      if constexpr (Boundary::tilted_images)
+        if (a == 1) x.x += s * b.tilt_xy();
+    }
+    return x;
+  }
+  /// What a window must satisfy (parallel::grid_domain::list_window gives one that does).
+  template <class Boundary>
+  void check_window(const Boundary& b) const {
+    const vec3 L = b.length();
+    for (int a = 0; a < 3; ++a)
+      if (window.active[a] && (!(window.hi[a] > window.lo[a]) || (Boundary::periodic[a] && window.hi[a] - window.lo[a] > L[a])))
+        throw configuration_error("neighbour list window along " + std::string(1, "xyz"[a]) +
+                                  ": it must be a non-empty interval, no wider than the box along a periodic axis");
+    if constexpr (Boundary::tilted_images)
+      if (window.active[0] && !window.active[1])
+        throw configuration_error("neighbour list window along x in a box with sliding (Lees-Edwards) images: "
+                                  "needs a window along y too (a sliding row's x-offset would leave the window)");
   }
 
   /// Every image of x_j within rc of x_i: the minimum image and, along the narrow axes, its
@@ -333,6 +393,7 @@ private:
   std::vector<std::vector<std::uint32_t>> thread_partner_;  // per-thread build buffers (reused)
   std::vector<std::vector<pair_image>> thread_image_;
   std::vector<vec3> x_build_;
+  std::vector<vec3> bin_position_;  // with a window: where each particle is binned (its image inside)
   std::array<bool, 3> narrow_{};  // periodic axes narrower than 2 cutoffs (several images listed)
   bool any_narrow_ = false;
   vec3 inv_length_{};        // 1 / L per axis, at the last bin()

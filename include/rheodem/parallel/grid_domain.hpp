@@ -18,7 +18,8 @@
 //    lies within one list cutoff (2 a_max + reach + skin) of its sub-box, appended after its owned
 //    ones (particles::ghosts). Ghosts keep their real positions in the one global box: the
 //    neighbour list finds each owned-ghost pair through the same periodic image a single process
-//    would, so no image is remapped. The list is complete at the rebuild (every partner within a
+//    would, so no image is remapped; its cell grid covers only the sub-box and its shell
+//    (list_window), each particle binned at its image there. The list is complete at the rebuild (every partner within a
 //    cutoff of an owned particle is here), and stays valid until the next one by the single
 //    process's skin argument, however far the particles stream out of their sub-box meanwhile
 //    (they migrate at the next rebuild). Between rebuilds the ghosts' positions and velocities are
@@ -212,6 +213,35 @@ public:
                                 "rank count, to the rank count itself if none is free)");
     dims_ = chosen;
     laid_out_ = true;
+  }
+
+  /// The part of the box this rank's neighbour grid must cover (neighbor::list_window): along
+  /// each cut axis its sub-box grown by the ghost `cutoff` on both sides (the outer ends of a
+  /// non-periodic axis: the box's, the particles beyond it fall into the end cells as on one
+  /// process), so the grid's cells, and each build's work on them, scale with the rank's share.
+  /// An uncut axis, or a periodic one whose grown sub-box would be wider than the box, keeps the
+  /// whole box; so does x in a Lees-Edwards box whose y is uncut (a sliding row's offset would
+  /// carry images out of the window). Laid out first (lay_out).
+  template <class Box>
+  neighbor::list_window list_window(const Box& box, double cutoff) const {
+    neighbor::list_window win;
+    const std::array<int, 3> k = coordinates();
+    const vec3 L = box.length();
+    for (int a = 0; a < 3; ++a) {
+      if (dims_[a] == 1) continue;
+      const double side = L[a] / dims_[a];
+      double lo = box.lo[a] + side * k[a] - cutoff, hi = box.lo[a] + side * (k[a] + 1) + cutoff;
+      if (!Box::periodic[a]) {
+        if (k[a] == 0) lo = box.lo[a];
+        if (k[a] == dims_[a] - 1) hi = box.hi[a];
+      } else if (hi - lo > L[a]) {
+        continue;
+      }
+      win.active[a] = true, win.lo[a] = lo, win.hi[a] = hi;
+    }
+    if constexpr (Box::tilted_images)
+      if (!win.active[1]) win.active[0] = false;
+    return win;
   }
 
   /// The grid as text, "2x2x1".
