@@ -780,6 +780,31 @@ TEST_CASE("slab domain: a parallel .pvtp, one piece per rank; a piece that canno
   if (rank == 0) fs::remove_all(dir);
 }
 
+TEST_CASE("sparse exchange: what all_to_all delivers, in rank order, round after round") {
+  // 200 exchanges back to back (the tag alternating as grid_domain does), each rank sending to a
+  // random few ranks (itself included, sometimes none at all) buffers of random length and
+  // content: every rank must receive exactly all_to_all's bytes and source offsets.
+  const int P = world_size(), me = world_rank();
+  const counter_rng stream(1234, static_cast<std::uint64_t>(me));
+  auto gen = stream.make_cursor();
+  std::size_t bytes = 0;
+  for (int round = 0; round < 200; ++round) {
+    std::vector<std::vector<char>> out(P);
+    for (int r = 0; r < P; ++r)
+      if (gen.uniform() < 0.3) {
+        out[r].resize(static_cast<std::size_t>(gen.uniform() * 40));
+        for (auto& c : out[r]) c = static_cast<char>(gen.uniform() * 256);
+      }
+    std::vector<int> from_sparse, from_all;
+    const std::vector<char> sparse = parallel::sparse_exchange(MPI_COMM_WORLD, out, 0x5230 + (round & 1), &from_sparse);
+    const std::vector<char> all = parallel::all_to_all(MPI_COMM_WORLD, out, &from_all);
+    CHECK(sparse == all);
+    CHECK(from_sparse == from_all);
+    bytes += all.size();
+  }
+  CHECK(bytes > 0);
+}
+
 TEST_CASE("slab domain: a blow-up on one rank stops every rank, with its message") {
   // The per-step guards look at the particles a rank holds; a rank that stopped alone would leave
   // the others waiting in the next exchange. One particle of the dilute cluster of the case above

@@ -608,9 +608,12 @@ private:
     p.for_each_array([&](const auto& a) { b += sizeof(typename std::decay_t<decltype(a)>::value_type); });
     return b;
   }
+  /// A rebuild's exchange (migration, ghosts): messages only between the ranks with something to
+  /// send (sparse_exchange), under tags that alternate from one exchange to the next.
   std::vector<char> exchange(const std::vector<std::vector<char>>& out, std::vector<int>* from = nullptr) {
     const double t0 = MPI_Wtime();
-    std::vector<char> in = all_to_all(comm_, out, from);
+    exchanges_ ^= 1;
+    std::vector<char> in = sparse_exchange(comm_, out, 0x5230 + exchanges_, from);  // (tags below 32767: any MPI's bound)
     stats_.comm_seconds += MPI_Wtime() - t0;
     return in;
   }
@@ -645,6 +648,7 @@ private:
   std::vector<std::vector<char>> refresh_out_;
   std::vector<char> refresh_recv_;
   std::vector<MPI_Request> requests_;
+  int exchanges_ = 0;  // the parity of the rebuild exchanges so far: their alternating tag
   domain_statistics stats_;
 };
 

@@ -1,6 +1,7 @@
 // rheodem/parallel/mpi_exchange.hpp — the few MPI operations the domain decomposition needs:
-// reductions, an all-to-all exchange of byte buffers (one per destination rank) and the
-// neighbour-only exchange of the per-step ghost refresh.
+// reductions, exchanges of byte buffers (one per destination rank: all to all, or sparse, with
+// messages only between the ranks that have something to send) and the neighbour-only exchange
+// of the per-step ghost refresh.
 //
 // Only this header and parallel/grid_domain.hpp (with slab_domain.hpp) include <mpi.h>; a build without
 // RHEODEM_MPI never sees them.
@@ -72,6 +73,63 @@ inline std::vector<char> all_to_all(MPI_Comm comm, const std::vector<std::vector
   return recv;
 }
 
+/// The same result as all_to_all, with messages only between the ranks that have something to
+/// send each other: no rank learns every other rank's byte count, so a rebuild's migration and
+/// ghost exchange cost O(partners), not O(P), messages per rank, whoever the partners are (a
+/// particle streaming across many sub-domains included). The receivers do not know their
+/// sources: each rank sends with synchronous sends (complete once matched), receives whatever
+/// arrives, and enters a non-blocking barrier once its own sends are complete; when the barrier
+/// completes every message has been received (the NBX scheme of Hoefler, Siebert & Lumsdaine,
+/// PPoPP 2010). `tag` must differ between consecutive exchanges on `comm` (the caller alternates
+/// two): a rank can start the next exchange while another is still receiving this one.
+inline std::vector<char> sparse_exchange(MPI_Comm comm, const std::vector<std::vector<char>>& out, int tag,
+                                         std::vector<int>* from = nullptr) {
+  const int P = static_cast<int>(out.size());
+  std::vector<MPI_Request> sends;
+  for (int r = 0; r < P; ++r)
+    if (!out[r].empty()) {
+      sends.emplace_back();
+      detail::mpi_check(MPI_Issend(out[r].data(), static_cast<int>(out[r].size()), MPI_BYTE, r, tag, comm, &sends.back()),
+                        "MPI_Issend");
+    }
+  std::vector<std::vector<char>> got(P);
+  MPI_Request barrier = MPI_REQUEST_NULL;
+  bool in_barrier = false;
+  for (;;) {
+    int arrived = 0;
+    MPI_Status st;
+    detail::mpi_check(MPI_Iprobe(MPI_ANY_SOURCE, tag, comm, &arrived, &st), "MPI_Iprobe");
+    if (arrived) {
+      int bytes = 0;
+      detail::mpi_check(MPI_Get_count(&st, MPI_BYTE, &bytes), "MPI_Get_count");
+      auto& buf = got[st.MPI_SOURCE];
+      buf.resize(static_cast<std::size_t>(bytes));
+      detail::mpi_check(MPI_Recv(buf.data(), bytes, MPI_BYTE, st.MPI_SOURCE, tag, comm, MPI_STATUS_IGNORE), "MPI_Recv");
+      continue;
+    }
+    int done = 0;
+    if (!in_barrier) {
+      detail::mpi_check(MPI_Testall(static_cast<int>(sends.size()), sends.data(), &done, MPI_STATUSES_IGNORE),
+                        "MPI_Testall");
+      if (done) {
+        detail::mpi_check(MPI_Ibarrier(comm, &barrier), "MPI_Ibarrier");
+        in_barrier = true;
+      }
+    } else {
+      detail::mpi_check(MPI_Test(&barrier, &done, MPI_STATUS_IGNORE), "MPI_Test");
+      if (done) break;
+    }
+  }
+  // in rank order, whatever the order of arrival
+  std::vector<int> at(P + 1, 0);
+  for (int r = 0; r < P; ++r) at[r + 1] = at[r] + static_cast<int>(got[r].size());
+  std::vector<char> in(static_cast<std::size_t>(at[P]));
+  for (int r = 0; r < P; ++r)
+    if (!got[r].empty()) std::memcpy(in.data() + at[r], got[r].data(), got[r].size());
+  if (from) *from = at;
+  return in;
+}
+
 /// The exchange of a ghost refresh, where every rank knows what each source sends (`known`, in
 /// bytes): point-to-point messages to and from only the ranks with something to exchange (the
 /// neighbours of a slab, not all P ranks), straight from and into the caller's buffers (`in`
@@ -84,7 +142,7 @@ inline void neighbour_exchange(MPI_Comm comm, const std::vector<std::vector<char
   for (int r = 0; r < P; ++r) total += static_cast<std::size_t>(known[r]);
   in.resize(total);
   requests.clear();
-  constexpr int tag = 0x52484f;  // any fixed tag: one message per pair and exchange, completed before the next
+  constexpr int tag = 0x524f;  // any fixed tag (below 32767, every MPI's bound): one message per pair and exchange, completed before the next
   std::size_t at = 0;
   for (int r = 0; r < P; ++r) {
     if (known[r] > 0) {
