@@ -141,18 +141,9 @@ public:
     os << "    <Piece NumberOfPoints=\"" << n_points << "\" NumberOfVerts=\"" << n_verts << "\" NumberOfLines=\""
        << n_lines << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
     auto section_block = [&](section s, const char* tag) {
-      bool any = false;
-      for (const auto& a : arrays_) any = any || a.s == s;
-      if (!any) return;  // e.g. no Lines in a particle file
-      os << "      <" << tag << ">\n";
-      for (std::size_t q = 0; q < arrays_.size(); ++q) {
-        const auto& a = arrays_[q];
-        if (a.s != s) continue;
-        os << "        <DataArray type=\"" << a.type << "\" Name=\"" << xml_escape(a.name) << "\"";
-        if (a.components != 1) os << " NumberOfComponents=\"" << a.components << "\"";
-        os << " format=\"appended\" offset=\"" << offsets[q] << "\"/>\n";
-      }
-      os << "      </" << tag << ">\n";
+      declare(os, s, tag, "      ", "DataArray", [&](std::size_t q) {
+        os << " format=\"appended\" offset=\"" << offsets[q] << "\"";
+      });
     };
     section_block(point_data, "PointData");
     section_block(cell_data, "CellData");
@@ -176,19 +167,7 @@ public:
        << "<VTKFile type=\"PPolyData\" version=\"1.0\" byte_order=\"" << vtk_byte_order()
        << "\" header_type=\"UInt64\">\n  <PPolyData GhostLevel=\"0\">\n";
     write_fields(os);
-    auto section_block = [&](section s, const char* tag) {
-      bool any = false;
-      for (const auto& a : arrays_) any = any || a.s == s;
-      if (!any) return;
-      os << "    <" << tag << ">\n";
-      for (const auto& a : arrays_) {
-        if (a.s != s) continue;
-        os << "      <PDataArray type=\"" << a.type << "\" Name=\"" << xml_escape(a.name) << "\"";
-        if (a.components != 1) os << " NumberOfComponents=\"" << a.components << "\"";
-        os << "/>\n";
-      }
-      os << "    </" << tag << ">\n";
-    };
+    auto section_block = [&](section s, const char* tag) { declare(os, s, tag, "    ", "PDataArray", [](std::size_t) {}); };
     section_block(point_data, "PPointData");
     section_block(cell_data, "PCellData");
     section_block(points, "PPoints");
@@ -197,6 +176,26 @@ public:
   }
 
 private:
+  /// The <tag> block of section s (none if it holds no array; e.g. no Lines in a particle file):
+  /// one <element type Name [NumberOfComponents] ...> per array, `more(q)` adding array q's
+  /// remaining attributes.
+  template <class More>
+  void declare(std::ostream& os, section s, const char* tag, const char* indent, const char* element,
+               More&& more) const {
+    bool any = false;
+    for (const auto& a : arrays_) any = any || a.s == s;
+    if (!any) return;
+    os << indent << "<" << tag << ">\n";
+    for (std::size_t q = 0; q < arrays_.size(); ++q) {
+      const auto& a = arrays_[q];
+      if (a.s != s) continue;
+      os << indent << "  <" << element << " type=\"" << a.type << "\" Name=\"" << xml_escape(a.name) << "\"";
+      if (a.components != 1) os << " NumberOfComponents=\"" << a.components << "\"";
+      more(q);
+      os << "/>\n";
+    }
+    os << indent << "</" << tag << ">\n";
+  }
   void write_fields(std::ostream& os) const {
     if (fields_.empty()) return;
     os << "    <FieldData>\n";

@@ -73,22 +73,20 @@ public:
   template <class Boundary>
   void bin(const particles& p, const Boundary& b) {
     const double rc = cutoff_max(p);
+    vec3 lo = b.lo, hi = b.hi;
+    std::array<bool, 3> periodic = Boundary::periodic;
+    double cell = rc;
     if (window.any()) {
       check_window(b);
-      vec3 lo = b.lo, hi = b.hi;
-      std::array<bool, 3> periodic = Boundary::periodic;
       for (int a = 0; a < 3; ++a)
         if (window.active[a]) lo[a] = window.lo[a], hi[a] = window.hi[a], periodic[a] = false;
       // (cells a hair wider than the cutoff: a binned image is shifted by a box length, and its
       // rounding must not move a pair at the cutoff two cells apart)
-      grid.layout(lo, hi, periodic, rc * (1 + 1e-9));
-      if constexpr (Boundary::tilted_images)
-        if (grid.n[1] == 1 && !window.active[1]) grid.collapse(0, hi);
-    } else {
-      grid.layout(b.lo, b.hi, Boundary::periodic, rc);
-      if constexpr (Boundary::tilted_images)
-        if (grid.n[1] == 1) grid.collapse(0, b.hi);
+      cell = rc * (1 + 1e-9);
     }
+    grid.layout(lo, hi, periodic, cell);
+    if constexpr (Boundary::tilted_images)
+      if (grid.n[1] == 1 && !window.active[1]) grid.collapse(0, hi);
     // Narrow periodic axes (< 2 cutoffs): a partner may be listed through two images along them.
     any_narrow_ = false;
     for (int a = 0; a < 3; ++a) {
